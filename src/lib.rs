@@ -77,7 +77,7 @@ pub use eos::{HydroEos, StiffenedGas};
 pub use error::{Error, Result, StateError};
 pub use material::{Fluid, Solid, presets};
 pub use real::Real;
-pub use shear::{QuadraticShear, ShearEnergy};
+pub use shear::{PlaneDeviator, PlaneFinger, QuadraticShear, ShearEnergy};
 
 /// The README's code blocks, compiled and run as doctests.
 #[cfg(doctest)]

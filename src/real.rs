@@ -36,6 +36,35 @@ pub trait Real:
         <Self as num_traits::NumCast>::from(x).unwrap_or_else(Self::nan)
     }
 
+    /// The real cube root, `x^(1/3)`, within 1 ulp of the correctly rounded value
+    /// (tested against `f64::cbrt` in `tests/real.rs`), and exactly 1 at 1.
+    ///
+    /// The shear energy takes one per evaluation (`Gbar = G / (det G)^(1/3)`), several
+    /// times per cell and step. The standard library's `cbrt` is, on this toolchain, the
+    /// portable `libm` code with a software fused multiply–add (about 220 instructions);
+    /// this one is a bit-level first guess (about 3 % off) refined by three Halley steps
+    /// `y <- y (y^3 + 2x) / (2y^3 + x)` (cubic convergence: 3e-2, 1e-5, 1e-15) and a last
+    /// Newton correction, about 40 instructions. Zero, negative, subnormal and non-finite
+    /// inputs take the standard library's path.
+    #[inline]
+    fn cube_root(self) -> Self {
+        let x = self.to_f64_lossy();
+        if !(x.is_normal() && x > 0.0) {
+            return self.cbrt();
+        }
+        // Dividing the biased exponent (and mantissa bits) by 3 and re-biasing gives a
+        // first guess within a few per cent (Kahan's constant for 64-bit floats).
+        let guess = f64::from_bits(x.to_bits() / 3 + 0x2a9f_7893_782d_a1ce);
+        let two = Self::lit(2.0);
+        let mut y = Self::lit(guess);
+        for _ in 0..3 {
+            let y3 = y * y * y;
+            // The ratio first: `y (y^3 + 2x)` would leave the range near its ends.
+            y *= (y3 + two * self) / (two * y3 + self);
+        }
+        y - (y * y * y - self) / (Self::lit(3.0) * y * y)
+    }
+
     /// This value as an `f64`, for error reports.
     #[inline]
     fn to_f64_lossy(self) -> f64 {

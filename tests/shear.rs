@@ -49,7 +49,19 @@ fn unstrained_and_spherical_states_carry_no_shear() {
         let s = law.deviatoric_stress(2700.0 * lambda.powi(-3), &g);
         assert!(max_abs(&s) <= 1e-15 * 24.8e9, "S = {s}");
         assert!(law.specific_energy(&g).abs() <= 1e-15 * 24.8e9 / 2700.0);
+        let plane = solidfluid::PlaneFinger::of_cobasis(lambda, 0.0, 0.0, lambda, lambda);
+        let (e, s) = law.plane_energy_and_stress(2700.0 * lambda.powi(-3), &plane);
+        let worst = [s.s11, s.s12, s.s22, s.s33]
+            .iter()
+            .fold(0.0f64, |a, x| a.max(x.abs()));
+        assert!(worst <= 1e-15 * 24.8e9 && e.abs() <= 1e-15 * 24.8e9 / 2700.0);
     }
+    // The unstrained cobasis gives exactly zero (a state at rest stays at rest).
+    let (e, s) = law.plane_energy_and_stress(
+        2700.0,
+        &solidfluid::PlaneFinger::of_cobasis(1.0, 0.0, 0.0, 1.0, 1.0),
+    );
+    assert_eq!((e, s.s11, s.s12, s.s22, s.s33), (0.0, 0.0, 0.0, 0.0, 0.0));
 }
 
 proptest! {
@@ -218,4 +230,51 @@ fn constructor_names_the_bad_parameter() {
         QuadraticShear::new(0.0, 1000.0).is_ok(),
         "mu = 0 is a shear-free solid"
     );
+}
+
+/// A plane cobasis `E^1 = (a1, b1, 0)`, `E^2 = (a2, b2, 0)`, `E^3 = (0, 0, c3)` near the
+/// identity, with `det E > 0.1`.
+fn plane_cobasis(amp: f64) -> impl Strategy<Value = [f64; 5]> {
+    proptest::array::uniform5(-amp..amp)
+        .prop_map(|d| [1.0 + d[0], d[1], d[2], 1.0 + d[3], 1.0 + d[4]])
+        .prop_filter("det E > 0.1", |[a1, a2, b1, b2, c3]| {
+            c3 * (a1 * b2 - a2 * b1) > 0.1
+        })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(2000))]
+
+    /// The closed form of the plane energy and deviator equals the general 3×3 code to
+    /// round-off: both are polynomials of degree 2 in `Gbar` with O(1) coefficients, so
+    /// the bound is a few ulps of `mu |Gbar|^2` (energy: of `mu/rho0 |Gbar|^2`).
+    #[test]
+    fn plane_closed_form_matches_the_general_code(
+        law in law(), e in plane_cobasis(0.6), rho in 100.0f64..3e4,
+    ) {
+        let [a1, a2, b1, b2, c3] = e;
+        let plane = solidfluid::PlaneFinger::of_cobasis(a1, a2, b1, b2, c3);
+        let full = finger_tensor(&Matrix3::new(a1, a2, 0.0, b1, b2, 0.0, 0.0, 0.0, c3));
+        prop_assert!((plane.matrix() - full).abs().max() <= 4.0 * f64::EPSILON * full.abs().max());
+        let (e_plane, s_plane) = law.plane_energy_and_stress(rho, &plane);
+        let (e_full, s_full) = law.energy_and_stress(rho, &full);
+        let gbar = full / det3(&full).cbrt();
+        let scale = max_abs(&gbar).powi(2);
+        let mu = law.shear_modulus();
+        let tol_s = 64.0 * f64::EPSILON * mu * rho / law.reference_density() * scale;
+        for (got, want) in [
+            (s_plane.s11, s_full[(0, 0)]),
+            (s_plane.s12, s_full[(0, 1)]),
+            (s_plane.s22, s_full[(1, 1)]),
+            (s_plane.s33, s_full[(2, 2)]),
+        ] {
+            prop_assert!((got - want).abs() <= tol_s, "{got} vs {want} (tol {tol_s})");
+        }
+        let tol_e = 64.0 * f64::EPSILON * mu / law.reference_density() * scale;
+        prop_assert!((e_plane - e_full).abs() <= tol_e, "{e_plane} vs {e_full}");
+        prop_assert!((law.plane_specific_energy(&plane) - e_full).abs() <= tol_e);
+        // The general code, too, gives a deviator of plane form for a plane G.
+        prop_assert_eq!(s_full[(0, 2)], 0.0);
+        prop_assert_eq!(s_full[(1, 2)], 0.0);
+    }
 }

@@ -125,9 +125,16 @@ pub trait HydroEos<T: Real>: Copy + Debug + PartialEq + Send + Sync + 'static {
 
     /// Checked [`HydroEos::sound_speed`]: requires an admissible `(rho, p)`.
     fn try_sound_speed(&self, rho: T, p: T) -> Result<T, StateError> {
+        self.try_sound_speed_sq(rho, p).map(T::sqrt)
+    }
+
+    /// Checked [`HydroEos::sound_speed_sq`]: requires an admissible `(rho, p)`. The
+    /// mixture models add squared speeds, so they take one square root per state
+    /// instead of one per phase.
+    fn try_sound_speed_sq(&self, rho: T, p: T) -> Result<T, StateError> {
         check_density(rho)?;
         check_pressure(self, rho, p)?;
-        Ok(self.sound_speed(rho, p))
+        Ok(self.sound_speed_sq(rho, p))
     }
 }
 

@@ -177,6 +177,13 @@ pub trait Model<T: Real>: Clone + Debug + Send + Sync + 'static {
     fn prim(&self, state: &Self::State) -> Result<Self::Prim, StateError>;
     /// The local state (derived thermodynamics and mechanics) of primitive variables.
     fn local(&self, prim: &Self::Prim) -> Result<Self::Local, StateError>;
+    /// The local state of a stored state: `local(prim(state))`, with the same result and
+    /// the same error. Models override it where the two conversions share work (the
+    /// solid's shear energy and deviator come from one evaluation of `G`).
+    #[inline]
+    fn local_of_state(&self, state: &Self::State) -> Result<Self::Local, StateError> {
+        self.prim(state).and_then(|w| self.local(&w))
+    }
     /// The stored state of a local state.
     fn state(&self, local: &Self::Local) -> Self::State;
     /// The primitive variables of a local state.

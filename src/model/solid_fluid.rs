@@ -8,8 +8,7 @@ use super::{GhostFluid, Mechanics, Model, Profile, Star, Wall};
 use crate::eos::{HydroEos, StiffenedGas};
 use crate::error::check_param;
 use crate::material::hugoniot::PhaseJump;
-use crate::shear::{QuadraticShear, ShearEnergy};
-use crate::tensor::finger_tensor;
+use crate::shear::{PlaneDeviator, PlaneFinger, QuadraticShear, ShearEnergy};
 use crate::{Fluid, Real, Result, Solid, StateError};
 use nalgebra::{Matrix3, SVector};
 
@@ -99,10 +98,124 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> SolidFluid<T, E, S> {
         Matrix3::new(prim[7], prim[8], z, prim[9], prim[10], z, z, z, prim[11])
     }
 
+    /// The Finger tensor `G = E E^T` of primitive variables.
+    #[inline]
+    pub fn finger(prim: &SVector<T, 12>) -> PlaneFinger<T> {
+        PlaneFinger::of_cobasis(prim[7], prim[8], prim[9], prim[10], prim[11])
+    }
+
+    /// The Finger tensor `G = E E^T` of a stored state (cobasis at components 6..11 in
+    /// the order `A1, B1, A2, B2, C3`).
+    #[inline]
+    pub fn finger_of_state(state: &SVector<T, 13>) -> PlaneFinger<T> {
+        PlaneFinger::of_cobasis(state[6], state[8], state[7], state[9], state[10])
+    }
+
     /// `det E = C3 (A1 B2 - A2 B1)`; the solid density is `rho_s0 det E` in a pure solid.
     #[inline]
     pub fn cobasis_determinant(prim: &SVector<T, 12>) -> T {
         prim[11] * (prim[7] * prim[10] - prim[8] * prim[9])
+    }
+
+    /// The primitive variables of a stored state without the pressures (left 0), with
+    /// the checks of [`Model::prim`] that come before them.
+    fn unpressured_prim(s: &SVector<T, 13>) -> Result<SVector<T, 12>, StateError> {
+        let a_s = s[5];
+        check_fraction("alpha_s", a_s)?;
+        check_positive("alpha_s_rho_s", s[0])?;
+        check_positive("alpha_g_rho_g", s[1])?;
+        let (rs, rg) = (s[0] / a_s, s[1] / (T::one() - a_s));
+        let rho = s[0] + s[1];
+        let (u, v) = (s[2] / rho, s[3] / rho);
+        check_finite("u", u)?;
+        check_finite("v", v)?;
+        let z = T::zero();
+        let w = SVector::from([a_s, rs, rg, u, v, z, z, s[6], s[8], s[7], s[9], s[10]]);
+        check_positive("det E", Self::cobasis_determinant(&w))?;
+        Ok(w)
+    }
+
+    /// The phase pressures of stored state `s` into `w`, given the solid's specific shear
+    /// energy `ee`.
+    fn set_pressures(
+        &self,
+        w: &mut SVector<T, 12>,
+        s: &SVector<T, 13>,
+        ee: T,
+    ) -> Result<(), StateError> {
+        w[5] = phase_pressure(self.solid.eos(), "p_s", w[1], s[11] / s[0] - ee)?;
+        w[6] = phase_pressure(self.fluid.eos(), "p_g", w[2], s[12] / s[1])?;
+        Ok(())
+    }
+
+    /// The checks of [`Model::local`] on primitive variables.
+    fn check_prim(w: &SVector<T, 12>) -> Result<(), StateError> {
+        check_fraction("alpha_s", w[0])?;
+        check_positive("rho_s", w[1])?;
+        check_positive("rho_g", w[2])?;
+        check_finite("u", w[3])?;
+        check_finite("v", w[4])?;
+        check_positive("det E", Self::cobasis_determinant(w))?;
+        for k in 7..12 {
+            check_finite("cobasis", w[k])?;
+        }
+        Ok(())
+    }
+
+    /// The local state of checked primitive variables `w`, given the solid's specific
+    /// shear energy `ee` and deviator `dev` at them.
+    fn assemble(
+        &self,
+        w: &SVector<T, 12>,
+        ee: T,
+        dev: &PlaneDeviator<T>,
+    ) -> Result<SolidFluidLocal<T>, StateError> {
+        let (a_s, rs, rg, u, v, ps, pg) = (w[0], w[1], w[2], w[3], w[4], w[5], w[6]);
+        let (eos_s, eos_g) = (self.solid.eos(), self.fluid.eos());
+        let cs_sq = eos_s.try_sound_speed_sq(rs, ps).map_err(|mut e| {
+            e.variable = "p_s".into();
+            e
+        })?;
+        let cg_sq = eos_g.try_sound_speed_sq(rg, pg).map_err(|mut e| {
+            e.variable = "p_g".into();
+            e
+        })?;
+        let a_g = T::one() - a_s;
+        let (ms, mg) = (a_s * rs, a_g * rg);
+        let rho = ms + mg;
+        let es = eos_s.internal_energy(rs, ps) + ee;
+        let eg = eos_g.internal_energy(rg, pg);
+        let energy = (ms * es + mg * eg) / rho + T::lit(0.5) * (u * u + v * v);
+        let mu = self.solid.shear().shear_modulus();
+        let cls2 = cs_sq + T::lit(4.0 / 3.0) * mu / rs;
+        let sound_speed = ((ms * cls2 + mg * cg_sq) / rho).sqrt();
+        let (s11, s12) = (dev.s11, dev.s12);
+        Ok(SolidFluidLocal {
+            prim: *w,
+            state: SVector::from([
+                ms,
+                mg,
+                rho * u,
+                rho * v,
+                rho * energy,
+                a_s,
+                w[7],
+                w[9],
+                w[8],
+                w[10],
+                w[11],
+                ms * es,
+                mg * eg,
+            ]),
+            rho,
+            energy,
+            sound_speed,
+            sigma11: a_s * (s11 - ps) - a_g * pg,
+            sigma12: a_s * s12,
+            phase_energy: [es, eg],
+            s11,
+            s12,
+        })
     }
 }
 
@@ -160,101 +273,32 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> Model<T> for SolidFluid<T, E, S
     ];
 
     fn prim(&self, s: &Self::State) -> Result<Self::Prim, StateError> {
-        let a_s = s[5];
-        check_fraction("alpha_s", a_s)?;
-        check_positive("alpha_s_rho_s", s[0])?;
-        check_positive("alpha_g_rho_g", s[1])?;
-        let (rs, rg) = (s[0] / a_s, s[1] / (T::one() - a_s));
-        let rho = s[0] + s[1];
-        let (u, v) = (s[2] / rho, s[3] / rho);
-        check_finite("u", u)?;
-        check_finite("v", v)?;
-        let mut w = SVector::from([
-            a_s,
-            rs,
-            rg,
-            u,
-            v,
-            T::zero(),
-            T::zero(),
-            s[6],
-            s[8],
-            s[7],
-            s[9],
-            s[10],
-        ]);
-        let det = Self::cobasis_determinant(&w);
-        check_positive("det E", det)?;
-        let ee = self
-            .solid
-            .shear()
-            .specific_energy(&finger_tensor(&Self::cobasis(&w)));
-        w[5] = phase_pressure(self.solid.eos(), "p_s", rs, s[11] / s[0] - ee)?;
-        w[6] = phase_pressure(self.fluid.eos(), "p_g", rg, s[12] / s[1])?;
+        let mut w = Self::unpressured_prim(s)?;
+        let ee = self.solid.shear().plane_specific_energy(&Self::finger(&w));
+        self.set_pressures(&mut w, s, ee)?;
         Ok(w)
     }
 
     fn local(&self, w: &Self::Prim) -> Result<Self::Local, StateError> {
-        let (a_s, rs, rg, u, v, ps, pg) = (w[0], w[1], w[2], w[3], w[4], w[5], w[6]);
-        check_fraction("alpha_s", a_s)?;
-        check_positive("rho_s", rs)?;
-        check_positive("rho_g", rg)?;
-        check_finite("u", u)?;
-        check_finite("v", v)?;
-        check_positive("det E", Self::cobasis_determinant(w))?;
-        for k in 7..12 {
-            check_finite("cobasis", w[k])?;
-        }
-        let (eos_s, eos_g) = (self.solid.eos(), self.fluid.eos());
-        let cs = eos_s.try_sound_speed(rs, ps).map_err(|mut e| {
-            e.variable = "p_s".into();
-            e
-        })?;
-        let cg = eos_g.try_sound_speed(rg, pg).map_err(|mut e| {
-            e.variable = "p_g".into();
-            e
-        })?;
-        let cobasis = Self::cobasis(w);
+        Self::check_prim(w)?;
         let (ee, dev) = self
             .solid
             .shear()
-            .energy_and_stress(rs, &finger_tensor(&cobasis));
-        let a_g = T::one() - a_s;
-        let (ms, mg) = (a_s * rs, a_g * rg);
-        let rho = ms + mg;
-        let es = eos_s.internal_energy(rs, ps) + ee;
-        let eg = eos_g.internal_energy(rg, pg);
-        let energy = (ms * es + mg * eg) / rho + T::lit(0.5) * (u * u + v * v);
-        let mu = self.solid.shear().shear_modulus();
-        let cls2 = cs * cs + T::lit(4.0 / 3.0) * mu / rs;
-        let sound_speed = ((ms * cls2 + mg * cg * cg) / rho).sqrt();
-        let (s11, s12) = (dev[(0, 0)], dev[(0, 1)]);
-        Ok(SolidFluidLocal {
-            prim: *w,
-            state: SVector::from([
-                ms,
-                mg,
-                rho * u,
-                rho * v,
-                rho * energy,
-                a_s,
-                w[7],
-                w[9],
-                w[8],
-                w[10],
-                w[11],
-                ms * es,
-                mg * eg,
-            ]),
-            rho,
-            energy,
-            sound_speed,
-            sigma11: a_s * (s11 - ps) - a_g * pg,
-            sigma12: a_s * s12,
-            phase_energy: [es, eg],
-            s11,
-            s12,
-        })
+            .plane_energy_and_stress(w[1], &Self::finger(w));
+        self.assemble(w, ee, &dev)
+    }
+
+    /// One evaluation of the shear energy and deviator serves both the solid pressure
+    /// and the stresses.
+    fn local_of_state(&self, s: &Self::State) -> Result<Self::Local, StateError> {
+        let mut w = Self::unpressured_prim(s)?;
+        let (ee, dev) = self
+            .solid
+            .shear()
+            .plane_energy_and_stress(w[1], &Self::finger(&w));
+        self.set_pressures(&mut w, s, ee)?;
+        Self::check_prim(&w)?;
+        self.assemble(&w, ee, &dev)
     }
 
     #[inline]
@@ -319,12 +363,10 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> Model<T> for SolidFluid<T, E, S
         let shift = (v - star.v) / (star.u - star.wave_speed);
         let (a1s, a2s) = (a1 * r + b1 * shift, a2 * r + b2 * shift);
         let rss = rs * r;
-        let z = T::zero();
-        let cobasis = Matrix3::new(a1s, a2s, z, b1, b2, z, z, z, c3);
         let (ee_star, dev_star) = self
             .solid
             .shear()
-            .energy_and_stress(rss, &finger_tensor(&cobasis));
+            .plane_energy_and_stress(rss, &PlaneFinger::of_cobasis(a1s, a2s, b1, b2, c3));
         // General tangential volume term Theta (spec §3.4).
         let (vs, vss) = (rs.recip(), rss.recip());
         let theta = (b1 * (vs * a1 - vss * a1s) + b2 * (vs * a2 - vss * a2s)) / (b1 * b1 + b2 * b2);
@@ -333,10 +375,10 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> Model<T> for SolidFluid<T, E, S
             volume_star: vss,
             energy: l.phase_energy[0],
             shear_energy_star: ee_star,
-            s11_star: dev_star[(0, 0)],
+            s11_star: dev_star.s11,
             sigma11: l.s11 - ps,
             theta,
-            s12_star: dev_star[(0, 1)],
+            s12_star: dev_star.s12,
             sigma12: l.s12,
         };
         let es = star_energy(self.solid.eos(), &solid_jump, rs, ps);

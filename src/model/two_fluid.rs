@@ -101,11 +101,11 @@ impl<T: Real, E: HydroEos<T>> Model<T> for TwoFluid<E> {
         check_positive("rho2", r2)?;
         check_finite("u", u)?;
         check_finite("v", v)?;
-        let c1 = self.eos[0].try_sound_speed(r1, p1).map_err(|mut e| {
+        let c1_sq = self.eos[0].try_sound_speed_sq(r1, p1).map_err(|mut e| {
             e.variable = "p1".into();
             e
         })?;
-        let c2 = self.eos[1].try_sound_speed(r2, p2).map_err(|mut e| {
+        let c2_sq = self.eos[1].try_sound_speed_sq(r2, p2).map_err(|mut e| {
             e.variable = "p2".into();
             e
         })?;
@@ -115,7 +115,7 @@ impl<T: Real, E: HydroEos<T>> Model<T> for TwoFluid<E> {
         let e1 = self.eos[0].internal_energy(r1, p1);
         let e2 = self.eos[1].internal_energy(r2, p2);
         let energy = (m1 * e1 + m2 * e2) / rho + T::lit(0.5) * (u * u + v * v);
-        let sound_speed = ((m1 * c1 * c1 + m2 * c2 * c2) / rho).sqrt();
+        let sound_speed = ((m1 * c1_sq + m2 * c2_sq) / rho).sqrt();
         Ok(TwoFluidLocal {
             prim: *w,
             state: SVector::from([m1, m2, rho * u, rho * v, rho * energy, a1, m1 * e1, m2 * e2]),

@@ -273,7 +273,7 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> Relaxation<T, SolidFluid<T, E, 
                 "must be positive",
             ));
         }
-        let cbrt_x = x.cbrt();
+        let cbrt_x = x.cube_root();
         let b = kappa.map(|k| k / cbrt_x);
         let mu_r = mu * (s[0] / s[5]) / model.solid().reference_density();
         let dev = principal_deviator(b, mu_r);
@@ -298,7 +298,7 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> Relaxation<T, SolidFluid<T, E, 
                 integrate_relaxation(b, mu, mu_r, limit2, tau0, exponent, dt)
             }
         };
-        let scale = (lambda[0] * lambda[1] * lambda[2]).abs().cbrt();
+        let scale = (lambda[0] * lambda[1] * lambda[2]).abs().cube_root();
         let lf = [0, 1, 2].map(|a| lambda[a].signum() * scale * b_final[a].sqrt());
         let (a1, a2, b1, b2) = svd.compose(lf[0], lf[1]);
         s[6] = a1;

@@ -8,9 +8,7 @@ use crate::mixture::{
 };
 use crate::model::{Model, SolidFluid, TwoFluid, check_fraction, check_positive};
 use crate::shear::ShearEnergy;
-use crate::tensor::finger_tensor;
 use crate::{Error, Real, StateError};
-use nalgebra::Matrix3;
 
 /// How the equilibrium pressure (56) is found.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -201,13 +199,11 @@ impl<T: Real, S: ShearEnergy<T>> Relaxation<T, SolidFluid<T, StiffenedGas<T>, S>
         check_fraction("alpha_s", s[5])?;
         check_positive("alpha_s_rho_s", s[0])?;
         check_positive("alpha_g_rho_g", s[1])?;
-        let z = T::zero();
-        let cobasis = Matrix3::new(s[6], s[8], z, s[7], s[9], z, z, z, s[10]);
         check_positive("det E", s[10] * (s[6] * s[9] - s[8] * s[7]))?;
         let ee = model
             .solid()
             .shear()
-            .specific_energy(&finger_tensor(&cobasis));
+            .plane_specific_energy(&SolidFluid::<T, StiffenedGas<T>, S>::finger_of_state(s));
         let eos = [*model.solid().eos(), *model.fluid().eos()];
         let (rs, rg) = (s[0] / s[5], s[1] / (T::one() - s[5]));
         let predicted = [

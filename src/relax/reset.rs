@@ -4,9 +4,7 @@ use super::Relaxation;
 use crate::eos::HydroEos;
 use crate::model::{Model, SolidFluid};
 use crate::shear::ShearEnergy;
-use crate::tensor::finger_tensor;
 use crate::{Real, StateError};
-use nalgebra::Matrix3;
 
 /// In cells where the solid is only a residual (`alpha_s < alpha_max`), replace the
 /// cobasis by the unstrained one of the same solid density, `E = (rho_s/rho_s0)^(1/3) I`,
@@ -44,12 +42,11 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> Relaxation<T, SolidFluid<T, E, 
             return Ok(());
         }
         let z = T::zero();
-        let cobasis = Matrix3::new(s[6], s[8], z, s[7], s[9], z, z, z, s[10]);
         let released = model
             .solid()
             .shear()
-            .specific_energy(&finger_tensor(&cobasis));
-        let j = (s[0] / s[5] / model.solid().reference_density()).cbrt();
+            .plane_specific_energy(&SolidFluid::<T, E, S>::finger_of_state(s));
+        let j = (s[0] / s[5] / model.solid().reference_density()).cube_root();
         s[6] = j;
         s[7] = z;
         s[8] = z;

@@ -157,11 +157,10 @@ impl<T: Real, M: Model<T>> LineSweep<T, M> {
                         (model.flux(&lm) - model.flux(&lp) + h * (mm.u - mp.u) + k * (mm.v - mp.v))
                             * half_step;
                     let (vm, vp) = (model.state(&lm) + corr, model.state(&lp) + corr);
-                    let lm = model.prim(&vm).and_then(|w| model.local(&w)).ok()?;
-                    let lp = model.prim(&vp).and_then(|w| model.local(&w)).ok()?;
+                    let lm = model.local_of_state(&vm).ok()?;
+                    let lp = model.local_of_state(&vp).ok()?;
                     let hk = model
-                        .prim(&((vm + vp) * half))
-                        .and_then(|w| model.local(&w))
+                        .local_of_state(&((vm + vp) * half))
                         .map(|l| model.nonconservative(&l))
                         .unwrap_or((h, k));
                     Some((lm, lp, hk))
@@ -275,10 +274,7 @@ pub(crate) fn validate<T: Real, M: Model<T>>(
 ) -> Result<(), (usize, StateError)> {
     out.clear();
     for (i, s) in states.iter().enumerate() {
-        let local = model
-            .prim(s)
-            .and_then(|w| model.local(&w))
-            .map_err(|e| (i, e))?;
+        let local = model.local_of_state(s).map_err(|e| (i, e))?;
         out.push(local);
     }
     Ok(())

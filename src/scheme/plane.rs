@@ -294,7 +294,7 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
             s.states
                 .par_iter()
                 .map(|st| {
-                    let local = |st: &M::State| model.prim(st).and_then(|w| model.local(&w));
+                    let local = |st: &M::State| model.local_of_state(st);
                     let x = local(st)?;
                     let y = local(&model.swap_axes(st))?;
                     Ok((model.profile(&x), model.profile(&y).sigma11))
@@ -673,7 +673,7 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
     ) -> Result<Vec<M::Local>> {
         let model = &self.model;
         let num = self.numerics();
-        let convert = |s: &M::State| model.prim(s).and_then(|w| model.local(&w));
+        let convert = |s: &M::State| model.local_of_state(s);
         let repaired = states
             .par_iter_mut()
             .map(|s| match convert(s) {
@@ -695,7 +695,7 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
         let model = &self.model;
         states
             .par_iter()
-            .map(|s| model.prim(s).and_then(|w| model.local(&w)))
+            .map(|s| model.local_of_state(s))
             .collect::<Result<Vec<_>, _>>()
             .map_err(|_| self.first_error(states, axis, time))
     }
@@ -710,8 +710,7 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
             .enumerate()
             .find_map(|(c, s)| {
                 model
-                    .prim(s)
-                    .and_then(|w| model.local(&w))
+                    .local_of_state(s)
                     .err()
                     .map(|e| e.at_cell(&self.cell(axis, c / len, c % len)))
             })

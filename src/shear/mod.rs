@@ -21,6 +21,85 @@ use crate::Real;
 use nalgebra::Matrix3;
 use std::fmt::Debug;
 
+/// A Finger tensor of plane form,
+///
+/// ```text
+/// G = [[g11, g12, 0], [g12, g22, 0], [0, 0, g33]],
+/// ```
+///
+/// the only form the crate's models produce: their cobasis is `E^1 = (A1, B1, 0)`,
+/// `E^2 = (A2, B2, 0)`, `E^3 = (0, 0, C3)` (model spec §1.2), so `G = E E^T` has
+/// `g11 = A1^2 + A2^2`, `g12 = A1 B1 + A2 B2`, `g22 = B1^2 + B2^2`, `g33 = C3^2`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlaneFinger<T> {
+    g11: T,
+    g12: T,
+    g22: T,
+    g33: T,
+    det: T,
+}
+
+impl<T: Real> PlaneFinger<T> {
+    /// `G = E E^T` of the cobasis `E^1 = (a1, b1, 0)`, `E^2 = (a2, b2, 0)`,
+    /// `E^3 = (0, 0, c3)`; `det G` is taken as `(det E)^2`, which has no cancellation.
+    #[inline]
+    pub fn of_cobasis(a1: T, a2: T, b1: T, b2: T, c3: T) -> Self {
+        let det_e = c3 * (a1 * b2 - a2 * b1);
+        PlaneFinger {
+            g11: a1 * a1 + a2 * a2,
+            g12: a1 * b1 + a2 * b2,
+            g22: b1 * b1 + b2 * b2,
+            g33: c3 * c3,
+            det: det_e * det_e,
+        }
+    }
+
+    /// The tensor of its four entries (`det G = g33 (g11 g22 - g12^2)`).
+    #[inline]
+    pub fn new(g11: T, g12: T, g22: T, g33: T) -> Self {
+        PlaneFinger {
+            g11,
+            g12,
+            g22,
+            g33,
+            det: g33 * (g11 * g22 - g12 * g12),
+        }
+    }
+
+    /// The entries `(g11, g12, g22, g33)`.
+    #[inline]
+    pub fn entries(&self) -> (T, T, T, T) {
+        (self.g11, self.g12, self.g22, self.g33)
+    }
+
+    /// `det G`.
+    #[inline]
+    pub fn det(&self) -> T {
+        self.det
+    }
+
+    /// The full 3×3 matrix.
+    #[inline]
+    pub fn matrix(&self) -> Matrix3<T> {
+        let z = T::zero();
+        Matrix3::new(self.g11, self.g12, z, self.g12, self.g22, z, z, z, self.g33)
+    }
+}
+
+/// A deviatoric stress of plane form (`S_13 = S_23 = 0`), in Pa: what a
+/// [`PlaneFinger`] gives.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlaneDeviator<T> {
+    /// `S_11`.
+    pub s11: T,
+    /// `S_12 = S_21`.
+    pub s12: T,
+    /// `S_22`.
+    pub s22: T,
+    /// `S_33` (the hoop component in axisymmetric geometry).
+    pub s33: T,
+}
+
 /// A separable shear energy `e^e(G)` and its deviatoric stress `S(rho, G)`.
 ///
 /// Inputs are a Finger tensor with `det G > 0` (callers validate the state first) and the
@@ -37,6 +116,30 @@ pub trait ShearEnergy<T: Real>: Copy + Debug + PartialEq + Send + Sync + 'static
     #[inline]
     fn energy_and_stress(&self, rho: T, g: &Matrix3<T>) -> (T, Matrix3<T>) {
         (self.specific_energy(g), self.deviatoric_stress(rho, g))
+    }
+
+    /// [`ShearEnergy::specific_energy`] of a Finger tensor of plane form.
+    #[inline]
+    fn plane_specific_energy(&self, g: &PlaneFinger<T>) -> T {
+        self.specific_energy(&g.matrix())
+    }
+
+    /// [`ShearEnergy::energy_and_stress`] of a Finger tensor of plane form; the deviator
+    /// has the same form. The default goes through the general 3×3 methods; override it
+    /// where a closed form is cheaper (every model of this crate calls it several times
+    /// per cell and step).
+    #[inline]
+    fn plane_energy_and_stress(&self, rho: T, g: &PlaneFinger<T>) -> (T, PlaneDeviator<T>) {
+        let (e, s) = self.energy_and_stress(rho, &g.matrix());
+        (
+            e,
+            PlaneDeviator {
+                s11: s[(0, 0)],
+                s12: s[(0, 1)],
+                s22: s[(1, 1)],
+                s33: s[(2, 2)],
+            },
+        )
     }
 
     /// Small-strain shear modulus `mu` (Pa): the modulus of Hooke's law `S = 2 mu dev(eps)`

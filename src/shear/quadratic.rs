@@ -1,6 +1,6 @@
 //! The paper's shear energy (eqs. (12)–(13)).
 
-use super::ShearEnergy;
+use super::{PlaneDeviator, PlaneFinger, ShearEnergy};
 use crate::error::check_param;
 use crate::tensor::{det3, deviator};
 use crate::{Real, Result};
@@ -50,7 +50,15 @@ impl<T: Real> QuadraticShear<T> {
     /// The unimodular part `Gbar = G/(det G)^(1/3)`.
     #[inline]
     fn unimodular(g: &Matrix3<T>) -> Matrix3<T> {
-        g / det3(g).cbrt()
+        g / det3(g).cube_root()
+    }
+
+    /// The entries `[a, b, c, d]` of `Gbar = G/(det G)^(1/3)` for a plane `G`.
+    #[inline]
+    fn plane_unimodular(g: &PlaneFinger<T>) -> [T; 4] {
+        let k = g.det().cube_root().recip();
+        let (g11, g12, g22, g33) = g.entries();
+        [g11 * k, g12 * k, g22 * k, g33 * k]
     }
 
     #[inline]
@@ -86,6 +94,46 @@ impl<T: Real> ShearEnergy<T> for QuadraticShear<T> {
         (
             self.energy_of_unimodular(&gbar),
             self.stress_of_unimodular(rho, &gbar),
+        )
+    }
+
+    /// Closed form: with `Gbar = G/j`, `j = (det G)^(1/3)`, entries `a, b, c, d`
+    /// (`a = g11/j`, `b = g12/j`, `c = g22/j`, `d = g33/j`),
+    /// `tr (Gbar - I)^2 = (a-1)^2 + 2b^2 + (c-1)^2 + (d-1)^2`.
+    #[inline]
+    fn plane_specific_energy(&self, g: &PlaneFinger<T>) -> T {
+        let [a, b, c, d] = Self::plane_unimodular(g);
+        let one = T::one();
+        self.mu / (T::lit(4.0) * self.rho0)
+            * ((a - one) * (a - one)
+                + T::lit(2.0) * b * b
+                + (c - one) * (c - one)
+                + (d - one) * (d - one))
+    }
+
+    /// Closed form of (13): `Gbar^2` has entries `a^2 + b^2`, `b (a + c)`, `b^2 + c^2`,
+    /// `d^2`, and `S = -mu (rho/rho_0) (dev Gbar^2 - dev Gbar)`.
+    #[inline]
+    fn plane_energy_and_stress(&self, rho: T, g: &PlaneFinger<T>) -> (T, PlaneDeviator<T>) {
+        let [a, b, c, d] = Self::plane_unimodular(g);
+        let one = T::one();
+        let (b2, third) = (b * b, T::lit(1.0 / 3.0));
+        let energy = self.mu / (T::lit(4.0) * self.rho0)
+            * ((a - one) * (a - one)
+                + T::lit(2.0) * b2
+                + (c - one) * (c - one)
+                + (d - one) * (d - one));
+        let (q11, q22, q33) = (a * a + b2 - a, b2 + c * c - c, d * d - d);
+        let mean = (q11 + q22 + q33) * third;
+        let scale = -self.mu * rho / self.rho0;
+        (
+            energy,
+            PlaneDeviator {
+                s11: (q11 - mean) * scale,
+                s12: (b * (a + c) - b) * scale,
+                s22: (q22 - mean) * scale,
+                s33: (q33 - mean) * scale,
+            },
         )
     }
 

@@ -41,6 +41,22 @@ pub struct FaceFlux<T, S> {
     pub v_right: T,
 }
 
+impl<T: Real, S> FaceFlux<T, S> {
+    /// The state `local` (with mechanics `m`) carried across the face unchanged: its
+    /// physical flux `F(V)`, its normal velocity and its tangential velocity on both
+    /// sides. What every consistent solver gives between two equal states, and at a
+    /// supersonic face.
+    #[inline]
+    pub fn physical<M: Model<T, State = S>>(model: &M, local: &M::Local, m: &Mechanics<T>) -> Self {
+        FaceFlux {
+            flux: model.flux(local),
+            u: m.u,
+            v_left: m.v,
+            v_right: m.v,
+        }
+    }
+}
+
 /// An approximate Riemann solver for model `M`.
 pub trait RiemannSolver<T: Real, M: Model<T>>: Clone + std::fmt::Debug + Send + Sync {
     /// The face flux between `left` and `right`.
@@ -66,17 +82,11 @@ pub(crate) fn supersonic<T: Real, M: Model<T>>(
     (l, r): (&Mechanics<T>, &Mechanics<T>),
     (sl, sr): (T, T),
 ) -> Option<FaceFlux<T, M::State>> {
-    let (local, m) = if sl >= T::zero() {
-        (left, l)
+    if sl >= T::zero() {
+        Some(FaceFlux::physical(model, left, l))
     } else if sr <= T::zero() {
-        (right, r)
+        Some(FaceFlux::physical(model, right, r))
     } else {
-        return None;
-    };
-    Some(FaceFlux {
-        flux: model.flux(local),
-        u: m.u,
-        v_left: m.v,
-        v_right: m.v,
-    })
+        None
+    }
 }

@@ -2,7 +2,7 @@
 //! driver ([`super::Simulation`]) and every line of the 2D driver
 //! ([`super::PlaneSimulation`]).
 
-use super::{Boundary, Reconstruction};
+use super::{Boundary, Limiter, Reconstruction};
 use crate::model::{GhostFluid, Model, Vector};
 use crate::relax::Relaxation;
 use crate::riemann::{FaceFlux, RiemannSolver};
@@ -10,6 +10,9 @@ use crate::{Real, StateError};
 
 /// Ghost cells on each side: enough for MUSCL.
 pub(crate) const GHOSTS: usize = 2;
+
+/// The non-conservative coefficients `(H, K)` of a cell.
+type Coefficients<S> = (S, S);
 
 /// The fluxes of one face as used by its two cells. They differ only at a ghost-fluid
 /// face (a sliding solid–fluid contact), where each cell takes its own Riemann problem.
@@ -46,7 +49,9 @@ pub(crate) struct LineSweep<T: Real, M: Model<T>> {
     locals: Vec<M::Local>,
     minus: Vec<M::Local>,
     plus: Vec<M::Local>,
-    coeffs: Vec<(M::State, M::State)>,
+    coeffs: Vec<Coefficients<M::State>>,
+    /// Whether each extended cell counts as solid (filled only with sliding).
+    solid: Vec<bool>,
     faces: Vec<FaceFluxes<T, M::State>>,
     /// The line after the sweep and the relaxations.
     pub next: Vec<M::State>,
@@ -59,6 +64,7 @@ impl<T: Real, M: Model<T>> Default for LineSweep<T, M> {
             minus: Vec::new(),
             plus: Vec::new(),
             coeffs: Vec::new(),
+            solid: Vec::new(),
             faces: Vec::new(),
             next: Vec::new(),
         }
@@ -99,7 +105,21 @@ impl<T: Real, M: Model<T>> LineSweep<T, M> {
                 .local(&model.mirror(&model.prim_of(l), wall))
                 .unwrap_or(*l)
         };
-        self.locals.clear();
+        // Every buffer of the line is this long (the faces one shorter): reserving it
+        // once avoids growing them cell by cell in a fresh sweep buffer.
+        let extended = n + 2 * GHOSTS;
+        for b in [&mut self.locals, &mut self.minus, &mut self.plus] {
+            b.clear();
+            b.reserve(extended);
+        }
+        self.coeffs.clear();
+        self.coeffs.reserve(extended);
+        self.solid.clear();
+        self.solid.reserve(extended);
+        self.faces.clear();
+        self.faces.reserve(extended);
+        self.next.clear();
+        self.next.reserve(n);
         for j in 0..GHOSTS {
             self.locals.push(match boundaries[0] {
                 Boundary::Transmissive => interior[0],
@@ -115,61 +135,49 @@ impl<T: Real, M: Model<T>> LineSweep<T, M> {
                 Boundary::Periodic => interior[k],
             });
         }
+        if model.sliding().is_some() {
+            let solid = self.locals.iter().map(|l| model.is_solid(&model.state(l)));
+            self.solid.extend(solid);
+        }
     }
 
     /// Face states `minus`/`plus` and non-conservative coefficients of every extended
-    /// cell; `half_step` is `dt / (2 dx)`.
+    /// cell; `half_step` is `dt / (2 dx)`. First order everywhere, then the MUSCL–Hancock
+    /// states written over it where they apply.
     fn reconstruct(&mut self, model: &M, reconstruction: Reconstruction, half_step: T) {
-        let len = self.locals.len();
-        self.minus.clear();
-        self.plus.clear();
-        self.coeffs.clear();
-        let limiter = match reconstruction {
-            Reconstruction::FirstOrder => None,
-            Reconstruction::Muscl(l) => Some(l),
+        let LineSweep {
+            locals,
+            minus,
+            plus,
+            coeffs,
+            solid,
+            ..
+        } = self;
+        minus.clear();
+        minus.extend_from_slice(locals);
+        plus.clear();
+        plus.extend_from_slice(locals);
+        coeffs.clear();
+        coeffs.extend(locals.iter().map(|l| model.nonconservative(l)));
+        let Reconstruction::Muscl(limiter) = reconstruction else {
+            return;
         };
-        let half = T::lit(0.5);
-        let sliding = model.sliding().is_some();
-        let solid = |e: usize| model.is_solid(&model.state(&self.locals[e]));
         // With sliding, cells next to a material interface stay first order: a slope
         // across the interface would carry the other material's tangential velocity into
         // this cell's face states and undo the ghost-fluid decoupling.
-        let at_interface =
-            |e: usize| sliding && (solid(e - 1) != solid(e) || solid(e + 1) != solid(e));
-        for e in 0..len {
-            let centre = &self.locals[e];
-            let interior = e > 0 && e + 1 < len;
-            let hancock = limiter
-                .filter(|_| interior && !at_interface(e))
-                .and_then(|lim| {
-                    let w = model.prim_of(centre);
-                    let wl = model.prim_of(&self.locals[e - 1]);
-                    let wr = model.prim_of(&self.locals[e + 1]);
-                    let mut delta = M::Prim::zeros();
-                    for k in 0..M::Prim::LEN {
-                        delta[k] = lim.slope(w[k] - wl[k], wr[k] - w[k]) * half;
-                    }
-                    let lm = model.local(&(w - delta)).ok()?;
-                    let lp = model.local(&(w + delta)).ok()?;
-                    let (h, k) = model.nonconservative(centre);
-                    let (mm, mp) = (model.mechanics(&lm), model.mechanics(&lp));
-                    let corr =
-                        (model.flux(&lm) - model.flux(&lp) + h * (mm.u - mp.u) + k * (mm.v - mp.v))
-                            * half_step;
-                    let (vm, vp) = (model.state(&lm) + corr, model.state(&lp) + corr);
-                    let lm = model.local_of_state(&vm).ok()?;
-                    let lp = model.local_of_state(&vp).ok()?;
-                    let hk = model
-                        .local_of_state(&((vm + vp) * half))
-                        .map(|l| model.nonconservative(&l))
-                        .unwrap_or((h, k));
-                    Some((lm, lp, hk))
-                });
-            let (lm, lp, hk) =
-                hancock.unwrap_or_else(|| (*centre, *centre, model.nonconservative(centre)));
-            self.minus.push(lm);
-            self.plus.push(lp);
-            self.coeffs.push(hk);
+        let at_interface = |e: usize| {
+            model.sliding().is_some() && (solid[e - 1] != solid[e] || solid[e + 1] != solid[e])
+        };
+        for e in 1..locals.len() - 1 {
+            if !at_interface(e) {
+                hancock(
+                    model,
+                    limiter,
+                    half_step,
+                    [&locals[e - 1], &locals[e], &locals[e + 1]],
+                    (&mut minus[e], &mut plus[e], &mut coeffs[e]),
+                );
+            }
         }
     }
 
@@ -180,11 +188,17 @@ impl<T: Real, M: Model<T>> LineSweep<T, M> {
         for f in 0..=n {
             let (a, b) = (f + GHOSTS - 1, f + GHOSTS);
             let (l, r) = (&self.plus[a], &self.minus[b]);
-            let interface = sliding.filter(|_| {
-                model.is_solid(&model.state(&self.locals[a]))
-                    != model.is_solid(&model.state(&self.locals[b]))
-            });
+            let interface = sliding.filter(|_| self.solid[a] != self.solid[b]);
             let fluxes = match interface {
+                // Between equal states every consistent solver gives the physical flux:
+                // undisturbed regions need no Riemann problem.
+                None if model.prim_of(l) == model.prim_of(r) => {
+                    let ff = FaceFlux::physical(model, l, &model.mechanics(l));
+                    FaceFluxes {
+                        left: ff,
+                        right: ff,
+                    }
+                }
                 None => {
                     let ff = riemann.solve(model, l, r);
                     FaceFluxes {
@@ -250,6 +264,50 @@ impl<T: Real, M: Model<T>> LineSweep<T, M> {
         for (i, v) in fixes {
             self.next[i] = model.set_tangential_velocity(&self.next[i], v);
         }
+    }
+}
+
+/// The MUSCL–Hancock face states of the centre of `cells` (left, centre, right) and the
+/// non-conservative coefficients at the mean of its two predicted states (spec §7.3),
+/// written over the first-order values in `out` unless a reconstructed or predicted state
+/// is invalid (then `out` keeps them; the coefficients fall back to the centre's alone).
+fn hancock<T: Real, M: Model<T>>(
+    model: &M,
+    limiter: Limiter,
+    half_step: T,
+    [left, centre, right]: [&M::Local; 3],
+    (minus, plus, coeffs): (&mut M::Local, &mut M::Local, &mut Coefficients<M::State>),
+) {
+    let half = T::lit(0.5);
+    let w = model.prim_of(centre);
+    let (wl, wr) = (model.prim_of(left), model.prim_of(right));
+    let mut delta = M::Prim::zeros();
+    let mut flat = true;
+    for k in 0..M::Prim::LEN {
+        delta[k] = limiter.slope(w[k] - wl[k], wr[k] - w[k]) * half;
+        flat &= delta[k] == T::zero();
+    }
+    // Zero slopes: the face states are the centre's and the predictor's correction is
+    // exactly zero, so the first-order values already in `out` are the Hancock ones
+    // (without the round-off of converting them back and forth).
+    if flat {
+        return;
+    }
+    let (Ok(lm), Ok(lp)) = (model.local(&(w - delta)), model.local(&(w + delta))) else {
+        return;
+    };
+    let (h, k) = *coeffs;
+    let (mm, mp) = (model.mechanics(&lm), model.mechanics(&lp));
+    let corr =
+        (model.flux(&lm) - model.flux(&lp) + h * (mm.u - mp.u) + k * (mm.v - mp.v)) * half_step;
+    let (vm, vp) = (model.state(&lm) + corr, model.state(&lp) + corr);
+    let (Ok(lm), Ok(lp)) = (model.local_of_state(&vm), model.local_of_state(&vp)) else {
+        return;
+    };
+    *minus = lm;
+    *plus = lp;
+    if let Ok(mean) = model.local_of_state(&((vm + vp) * half)) {
+        *coeffs = model.nonconservative(&mean);
     }
 }
 

@@ -23,12 +23,26 @@ pub trait Relaxation<T: Real, M: Model<T>>: Clone + std::fmt::Debug + Send + Syn
     /// Relaxes `state` in place; on error the state may be partly modified (the driver
     /// keeps its own copy of the last good state).
     fn relax(&self, model: &M, state: &mut M::State, dt: T) -> Result<(), StateError>;
+
+    /// Whether [`Relaxation::relax`] is a function of the state alone, not of `dt`
+    /// (default: false). The drivers then remember each cell's last input and result and
+    /// give a cell whose input is bit for bit the last one the last result, which is what
+    /// relaxing it again would compute: undisturbed regions are not relaxed again. True
+    /// for the instantaneous operators (pressure equilibrium, residual reset,
+    /// instantaneous plasticity), false for the finite-rate plastic variants.
+    fn independent_of_dt(&self) -> bool {
+        false
+    }
 }
 
 impl<T: Real, M: Model<T>> Relaxation<T, M> for () {
     #[inline]
     fn relax(&self, _model: &M, _state: &mut M::State, _dt: T) -> Result<(), StateError> {
         Ok(())
+    }
+
+    fn independent_of_dt(&self) -> bool {
+        true
     }
 }
 
@@ -37,5 +51,9 @@ impl<T: Real, M: Model<T>, A: Relaxation<T, M>, B: Relaxation<T, M>> Relaxation<
     fn relax(&self, model: &M, state: &mut M::State, dt: T) -> Result<(), StateError> {
         self.0.relax(model, state, dt)?;
         self.1.relax(model, state, dt)
+    }
+
+    fn independent_of_dt(&self) -> bool {
+        self.0.independent_of_dt() && self.1.independent_of_dt()
     }
 }

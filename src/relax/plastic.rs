@@ -308,6 +308,11 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> Relaxation<T, SolidFluid<T, E, 
         s[10] = lf[2];
         Ok(())
     }
+
+    /// Only the instantaneous projection onto the yield surface is independent of `dt`.
+    fn independent_of_dt(&self) -> bool {
+        matches!(self.variant, PlasticVariant::Instantaneous)
+    }
 }
 
 /// Integrates `db_a/dt = (2a/tau) b_a S_a(b)`, `2 a mu r = 1`,

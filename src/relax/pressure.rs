@@ -225,6 +225,11 @@ impl<T: Real, S: ShearEnergy<T>> Relaxation<T, SolidFluid<T, StiffenedGas<T>, S>
         s[12] = eg;
         Ok(())
     }
+
+    /// The equilibrium does not depend on the step.
+    fn independent_of_dt(&self) -> bool {
+        true
+    }
 }
 
 impl<T: Real> Relaxation<T, TwoFluid<StiffenedGas<T>>> for PressureRelaxation {
@@ -251,5 +256,10 @@ impl<T: Real> Relaxation<T, TwoFluid<StiffenedGas<T>>> for PressureRelaxation {
         s[6] = e1;
         s[7] = e2;
         Ok(())
+    }
+
+    /// The equilibrium does not depend on the step.
+    fn independent_of_dt(&self) -> bool {
+        true
     }
 }

@@ -56,4 +56,9 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> Relaxation<T, SolidFluid<T, E, 
         s[11] -= mass * released;
         Ok(())
     }
+
+    /// The reset does not depend on the step.
+    fn independent_of_dt(&self) -> bool {
+        true
+    }
 }

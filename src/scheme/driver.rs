@@ -1,6 +1,8 @@
 //! The generic 1D finite-volume driver.
 
-use super::line::{GHOSTS, LineSweep, Numerics, SweepStep, validate};
+use super::line::{
+    GHOSTS, LineSweep, Numerics, RelaxMemo, relax, relax_remembering, unknown_state, validate,
+};
 use super::{
     Boundary, Grid, Reconstruction, Safety, TimeStepping, check_cfl, check_periodic_pair,
     check_stop, checked_step, with_safety,
@@ -35,6 +37,8 @@ pub struct Simulation<T: Real, M: Model<T>, R, X> {
     interior: Option<Vec<M::Local>>,
     /// Scratch buffers, reused every step.
     line: LineSweep<T, M>,
+    /// Each cell's last relaxation.
+    memo: RelaxMemo<M::State>,
     safety: Safety,
     recoveries: usize,
 }
@@ -91,6 +95,7 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>> Simulati
             steps: 0,
             interior: None,
             line: LineSweep::default(),
+            memo: RelaxMemo::default(),
             safety: Safety::default(),
             recoveries: 0,
         };
@@ -266,13 +271,21 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>> Simulati
             relaxation: &self.relaxation,
             reconstruction: self.reconstruction,
         };
-        let step = SweepStep {
-            ratio: dt / self.grid.dx(),
-            relax_dt: Some(dt),
-        };
         let mut line = std::mem::take(&mut self.line);
-        let result = line
-            .sweep(&num, &self.states, &interior, self.boundaries, step)
+        line.sweep(
+            &num,
+            &self.states,
+            &interior,
+            self.boundaries,
+            dt / self.grid.dx(),
+        );
+        let relaxed = if self.relaxation.independent_of_dt() {
+            let memo = self.memo.slices_mut(n, unknown_state());
+            relax_remembering(&num, &mut line.next, dt, memo)
+        } else {
+            relax(&num, &mut line.next, dt)
+        };
+        let result = relaxed
             .map_err(|(i, e)| Error::from(e.at_cell(&[i]).at_time(t_new.to_f64_lossy())))
             .and_then(|()| self.validate(&line.next, t_new));
         match result {

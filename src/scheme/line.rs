@@ -33,16 +33,6 @@ pub(crate) struct Numerics<'a, M, R, X> {
     pub reconstruction: Reconstruction,
 }
 
-/// The time-step data of one sweep.
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct SweepStep<T> {
-    /// `dt / dx` along the line.
-    pub ratio: T,
-    /// Step given to the relaxation operators after the sweep (s), or `None` to leave
-    /// the relaxations to the caller.
-    pub relax_dt: Option<T>,
-}
-
 /// Scratch buffers of one line, reused from sweep to sweep (one per thread in 2D).
 #[derive(Debug, Clone)]
 pub(crate) struct LineSweep<T: Real, M: Model<T>> {
@@ -72,27 +62,23 @@ impl<T: Real, M: Model<T>> Default for LineSweep<T, M> {
 }
 
 impl<T: Real, M: Model<T>> LineSweep<T, M> {
-    /// One hyperbolic step of the line `states` (validated as `interior`) followed by the
-    /// relaxations, into `self.next`. The error names the index of the cell in the line.
-    pub fn sweep<R: RiemannSolver<T, M>, X: Relaxation<T, M>>(
+    /// One hyperbolic step of the line `states` (validated as `interior`) into
+    /// `self.next`, with `ratio = dt / dx`; the relaxations are the caller's.
+    pub fn sweep<R: RiemannSolver<T, M>, X>(
         &mut self,
         num: &Numerics<'_, M, R, X>,
         states: &[M::State],
         interior: &[M::Local],
         boundaries: [Boundary; 2],
-        step: SweepStep<T>,
-    ) -> Result<(), (usize, StateError)> {
+        ratio: T,
+    ) {
         let model = num.model;
         self.fill_ghosts(model, interior, boundaries);
-        self.reconstruct(model, num.reconstruction, step.ratio * T::lit(0.5));
+        self.reconstruct(model, num.reconstruction, ratio * T::lit(0.5));
         self.solve_faces(model, num.riemann, interior.len());
-        self.update(states, step.ratio);
+        self.update(states, ratio);
         if model.sliding().is_some() {
             self.correct_crossed_cells(model, states);
-        }
-        match step.relax_dt {
-            Some(dt) => relax(num, &mut self.next, dt),
-            None => Ok(()),
         }
     }
 
@@ -309,6 +295,77 @@ fn hancock<T: Real, M: Model<T>>(
     if let Ok(mean) = model.local_of_state(&((vm + vp) * half)) {
         *coeffs = model.nonconservative(&mean);
     }
+}
+
+/// The last input and result of the relaxations of every cell of a grid (or of one
+/// frame of it), for operators independent of `dt` ([`Relaxation::independent_of_dt`]).
+/// Relaxing is deterministic, so a cell whose input equals its last one bit for bit
+/// takes its last result: the same bits as relaxing it again, at the cost of a
+/// comparison. Empty until the first relaxation; never stale, since it maps inputs to
+/// results of a fixed operator.
+#[derive(Debug, Clone)]
+pub(crate) struct RelaxMemo<S> {
+    inputs: Vec<S>,
+    results: Vec<S>,
+}
+
+impl<S> Default for RelaxMemo<S> {
+    fn default() -> Self {
+        RelaxMemo {
+            inputs: Vec::new(),
+            results: Vec::new(),
+        }
+    }
+}
+
+impl<S: Copy> RelaxMemo<S> {
+    /// The inputs and results of a grid of `n` cells (in the layout of its states),
+    /// holding `unknown` (a state no input equals) until a cell is first relaxed.
+    pub(crate) fn slices_mut(&mut self, n: usize, unknown: S) -> (&mut [S], &mut [S]) {
+        if self.inputs.len() != n {
+            self.inputs = vec![unknown; n];
+            self.results = vec![unknown; n];
+        }
+        (&mut self.inputs, &mut self.results)
+    }
+}
+
+/// [`relax`] of `states`, through the memo's `inputs` and `results` for them (same
+/// length) when the operators are independent of `dt`.
+pub(crate) fn relax_remembering<T: Real, M: Model<T>, R, X: Relaxation<T, M>>(
+    num: &Numerics<'_, M, R, X>,
+    states: &mut [M::State],
+    dt: T,
+    (inputs, results): (&mut [M::State], &mut [M::State]),
+) -> Result<(), (usize, StateError)> {
+    for (i, s) in states.iter_mut().enumerate() {
+        if same_bits(s, &inputs[i]) {
+            *s = results[i];
+        } else {
+            let input = *s;
+            num.relaxation.relax(num.model, s, dt).map_err(|e| (i, e))?;
+            inputs[i] = input;
+            results[i] = *s;
+        }
+    }
+    Ok(())
+}
+
+/// Whether two states are equal bit for bit (`==` would take `-0.0` for `0.0`, and
+/// the sign of a zero can change a result, e.g. through `signum`).
+#[inline]
+fn same_bits<T: Real, S: Vector<T>>(a: &S, b: &S) -> bool {
+    (0..S::LEN).all(|k| a[k].to_f64_lossy().to_bits() == b[k].to_f64_lossy().to_bits())
+}
+
+/// The memo's empty entry: all components NaN. Only an all-NaN input (never a physical
+/// state; it fails the validation that follows the relaxations) could match it.
+pub(crate) fn unknown_state<T: Real, S: Vector<T>>() -> S {
+    let mut s = S::zeros();
+    for k in 0..S::LEN {
+        s[k] = T::nan();
+    }
+    s
 }
 
 /// Applies the relaxations to every state of `states`; the error names the index of the

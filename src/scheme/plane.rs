@@ -2,10 +2,13 @@
 //! grid line swept by the same 1D scheme as [`super::Simulation`].
 
 use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 use rayon::prelude::*;
 
-use super::line::{GHOSTS, LineSweep, Numerics, SweepStep, relax};
+use super::line::{
+    GHOSTS, LineSweep, Numerics, RelaxMemo, relax, relax_remembering, unknown_state,
+};
 use super::{
     Boundary, Grid, Reconstruction, Safety, TimeStepping, check_cfl, check_periodic_pair,
     check_stop, checked_step, with_safety,
@@ -178,6 +181,9 @@ pub struct PlaneSimulation<T: Real, M: Model<T>, R, X> {
     recoveries: usize,
     // Work buffers, reused every step.
     spare: Vec<M::State>,
+    /// Each cell's last relaxation in each frame (indexed by [`Axis`]): the relaxations
+    /// act on the states as held in the frame of the step's second sweep.
+    memos: [RelaxMemo<M::State>; 2],
     frame: Vec<M::State>,
     swept: Vec<M::State>,
 }
@@ -247,6 +253,7 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
             safety: Safety::default(),
             recoveries: 0,
             spare: Vec::new(),
+            memos: Default::default(),
             frame: Vec::new(),
             swept: Vec::new(),
         };
@@ -466,7 +473,12 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
                 self.two_sweeps(first, &input, locals, dt, t_new, (&mut out, &mut spare))
             }
         }
-        .and_then(|()| self.relax_and_validate(&mut out, second, dt, t_new));
+        .and_then(|()| {
+            let mut memo = std::mem::take(&mut self.memos[second as usize]);
+            let locals = self.relax_and_validate(&mut out, second, dt, t_new, &mut memo);
+            self.memos[second as usize] = memo;
+            locals
+        });
         if result.is_ok() {
             match second {
                 Axis::X => std::mem::swap(&mut self.states, &mut out),
@@ -525,7 +537,10 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
             .zip(yx.par_iter())
             .map(|(a, b)| (*a + *b) * half)
             .collect();
-        let locals = self.relax_and_validate(&mut mean, Axis::X, dt, t_new)?;
+        let mut memo = std::mem::take(&mut self.memos[Axis::X as usize]);
+        let locals = self.relax_and_validate(&mut mean, Axis::X, dt, t_new, &mut memo);
+        self.memos[Axis::X as usize] = memo;
+        let locals = locals?;
         self.states = mean;
         Ok((Axis::X, locals))
     }
@@ -546,12 +561,13 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
         // `sweep_lines` overwrites every cell of its output: the copies only size it.
         swept.clear();
         swept.extend_from_slice(input);
-        self.sweep_lines(first, input, locals, swept, dt, t_new)?;
+        self.sweep_lines(first, input, locals, swept, dt);
         self.transform(swept, first, out);
         let mid = self.validate_repairing(out, second, t_new)?;
         swept.clear();
         swept.extend_from_slice(out);
-        self.sweep_lines(second, swept, &mid, out, dt, t_new)
+        self.sweep_lines(second, swept, &mid, out, dt);
+        Ok(())
     }
 
     /// The relaxations with `dt` on every cell of `states` (held in frame `axis`), then
@@ -562,14 +578,29 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
         axis: Axis,
         dt: T,
         t_new: T,
+        memo: &mut RelaxMemo<M::State>,
     ) -> Result<Vec<M::Local>> {
         let (_, len) = self.lines(axis);
         let num = self.numerics();
-        let failure = states
-            .par_chunks_mut(len)
-            .enumerate()
-            .filter_map(|(k, line)| relax(&num, line, dt).err().map(|(c, e)| (k, c, e)))
-            .min_by_key(|(k, c, _)| (*k, *c));
+        let failure = if self.relaxation.independent_of_dt() {
+            let (inputs, results) = memo.slices_mut(states.len(), unknown_state());
+            states
+                .par_chunks_mut(len)
+                .zip(inputs.par_chunks_mut(len).zip(results.par_chunks_mut(len)))
+                .enumerate()
+                .filter_map(|(k, (line, memo))| {
+                    relax_remembering(&num, line, dt, memo)
+                        .err()
+                        .map(|(c, e)| (k, c, e))
+                })
+                .min_by_key(|(k, c, _)| (*k, *c))
+        } else {
+            states
+                .par_chunks_mut(len)
+                .enumerate()
+                .filter_map(|(k, line)| relax(&num, line, dt).err().map(|(c, e)| (k, c, e)))
+                .min_by_key(|(k, c, _)| (*k, *c))
+        };
         if let Some((k, c, e)) = failure {
             return Err(e
                 .at_cell(&self.cell(axis, k, c))
@@ -606,16 +637,16 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
     }
 
     /// `out` = `states` (held in frame `from`) seen in the other frame: transposed and
-    /// with the axes swapped.
+    /// with the axes swapped. Line `c` of the new frame is cell `c` of every old line.
     fn transform(&self, states: &[M::State], from: Axis, out: &mut Vec<M::State>) {
         let (lines, len) = self.lines(from);
         let model = &self.model;
-        out.clear();
-        out.par_extend(
-            (0..len)
-                .into_par_iter()
-                .flat_map_iter(|c| (0..lines).map(move |k| model.swap_axes(&states[c + len * k]))),
-        );
+        out.resize(states.len(), M::State::zeros());
+        out.par_chunks_mut(lines).enumerate().for_each(|(c, line)| {
+            for (k, cell) in line.iter_mut().enumerate() {
+                *cell = model.swap_axes(&states[c + len * k]);
+            }
+        });
     }
 
     /// One sweep of every line of `input` (frame `axis`) into `out` (same layout).
@@ -626,36 +657,19 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
         locals: &[M::Local],
         out: &mut [M::State],
         dt: T,
-        t_new: T,
-    ) -> Result<()> {
+    ) {
         let (_, len) = self.lines(axis);
         let (dx, boundaries) = match axis {
             Axis::X => (self.grid.x.dx(), self.boundaries.x),
             Axis::Y => (self.grid.y.dx(), self.boundaries.y),
         };
         let num = self.numerics();
-        let step = SweepStep {
-            ratio: dt / dx,
-            relax_dt: None,
-        };
-        let failure = out
-            .par_chunks_mut(len)
+        out.par_chunks_mut(len)
             .zip(input.par_chunks(len).zip(locals.par_chunks(len)))
-            .enumerate()
-            .map_init(LineSweep::default, |line, (k, (o, (s, l)))| {
-                line.sweep(&num, s, l, boundaries, step)
-                    .map(|()| o.copy_from_slice(&line.next))
-                    .map_err(|(c, e)| (k, c, e))
-            })
-            .filter_map(|r| r.err())
-            .min_by_key(|(k, c, _)| (*k, *c));
-        match failure {
-            None => Ok(()),
-            Some((k, c, e)) => Err(e
-                .at_cell(&self.cell(axis, k, c))
-                .at_time(t_new.to_f64_lossy())
-                .into()),
-        }
+            .for_each_init(LineSweep::default, |line, (o, (s, l))| {
+                line.sweep(&num, s, l, boundaries, dt / dx);
+                o.copy_from_slice(&line.next);
+            });
     }
 
     /// The states after the first sweep, validated; a state whose phase data are not
@@ -686,18 +700,15 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
                         .inspect(|_| *s = fixed)
                 }
             })
-            .collect::<Result<Vec<_>, _>>();
-        repaired.map_err(|_| self.first_error(states, axis, time))
+            .map(Result::ok);
+        collect_all(repaired).ok_or_else(|| self.first_error(states, axis, time))
     }
 
     /// The local states of `states` (held in frame `axis`), or the first invalid cell.
     fn validate(&self, states: &[M::State], axis: Axis, time: T) -> Result<Vec<M::Local>> {
         let model = &self.model;
-        states
-            .par_iter()
-            .map(|s| model.local_of_state(s))
-            .collect::<Result<Vec<_>, _>>()
-            .map_err(|_| self.first_error(states, axis, time))
+        collect_all(states.par_iter().map(|s| model.local_of_state(s).ok()))
+            .ok_or_else(|| self.first_error(states, axis, time))
     }
 
     /// The error of the first invalid cell in line order (deterministic whichever thread
@@ -767,4 +778,26 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>> TimeStep
         self.recoveries += usize::from(retried);
         Ok(dt)
     }
+}
+
+/// Every item of `items`, in order, or `None` if one is `None`. Written straight into
+/// the vector (an indexed parallel collect); collecting into `Option<Vec<_>>` instead
+/// would gather pieces and copy every item again.
+fn collect_all<L: Copy + Send, I: IndexedParallelIterator<Item = Option<L>>>(
+    items: I,
+) -> Option<Vec<L>> {
+    let failed = AtomicBool::new(false);
+    let mut out: Vec<Option<L>> = Vec::new();
+    items
+        .map(|item| {
+            if item.is_none() {
+                failed.store(true, Ordering::Relaxed);
+            }
+            item
+        })
+        .collect_into_vec(&mut out);
+    if failed.into_inner() {
+        return None;
+    }
+    out.into_iter().collect()
 }

@@ -9,7 +9,7 @@
 //! solid–fluid model, plastic + pressure relaxation + residual reset, sliding with the
 //! ghost fluid), timed after the impact has started; and a two-fluid gas explosion.
 
-use criterion::{BatchSize, Criterion, Throughput, criterion_group, criterion_main};
+use criterion::{BatchSize, Criterion, SamplingMode, Throughput, criterion_group, criterion_main};
 use nalgebra::SVector;
 use solidfluid::model::{GhostFluid, Model, SolidFluid, TwoFluid, Wall};
 use solidfluid::relax::{
@@ -21,6 +21,9 @@ use solidfluid::scheme::{
     Reconstruction, Splitting, TimeStepping,
 };
 use solidfluid::{Fluid, Solid, StiffenedGas, presets};
+
+mod common;
+use common::short;
 
 const CELLS: usize = 140;
 
@@ -69,7 +72,8 @@ fn time_steps<M: Model<f64>, R: RiemannSolver<f64, M>, X: Relaxation<f64, M>>(
 fn steps(c: &mut Criterion) {
     let mut g = c.benchmark_group("plane_step_140x140");
     g.throughput(Throughput::Elements((CELLS * CELLS) as u64));
-    g.sample_size(20);
+    short(&mut g, 10);
+    g.sampling_mode(SamplingMode::Flat);
     let cu: Solid = presets::copper(600e6).unwrap();
     let air: Fluid = presets::air();
     let impact = SolidFluid::new(cu, air)

@@ -7,23 +7,19 @@
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use nalgebra::Matrix3;
 use solidfluid::mixture::{Phase, equilibrate, equilibrate_two_stiffened_gases, mixture_pressure};
+use solidfluid::model::{Model, Vector};
+use solidfluid::relax::Relaxation;
 use solidfluid::tensor::finger_tensor;
 use solidfluid::{Fluid, HydroEos, ShearEnergy, Solid, StiffenedGas, presets};
 use std::hint::black_box;
+
+mod common;
+use common::{short, uniform};
 
 const N: usize = 4096;
 
 /// A two-phase mixed cell and its phase pressures before relaxation.
 type MixedCell = ([Phase<f64, StiffenedGas>; 2], [f64; 2]);
-
-/// Deterministic pseudo-random numbers in [0, 1) (no RNG dependency in benches).
-fn uniform(i: usize, salt: u64) -> f64 {
-    let mut x = (i as u64 + 1).wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ salt;
-    x ^= x >> 31;
-    x = x.wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    x ^= x >> 29;
-    (x >> 11) as f64 / (1u64 << 53) as f64
-}
 
 fn eos(c: &mut Criterion) {
     let water: Fluid = presets::water();
@@ -33,6 +29,7 @@ fn eos(c: &mut Criterion) {
         .collect();
     let mut g = c.benchmark_group("stiffened_gas");
     g.throughput(Throughput::Elements(N as u64));
+    short(&mut g, 20);
     g.bench_function("pressure", |b| {
         b.iter(|| {
             states
@@ -81,6 +78,7 @@ fn shear(c: &mut Criterion) {
         .collect();
     let mut g = c.benchmark_group("quadratic_shear");
     g.throughput(Throughput::Elements(N as u64));
+    short(&mut g, 20);
     g.bench_function("energy_and_stress", |b| {
         b.iter(|| {
             gs.iter()
@@ -163,6 +161,7 @@ fn relaxation(c: &mut Criterion) {
     ] {
         let mut g = c.benchmark_group(format!("pressure_equilibrium/{name}"));
         g.throughput(Throughput::Elements(N as u64));
+        short(&mut g, 20);
         g.bench_function("closed form (2 stiffened gases)", |b| {
             b.iter(|| {
                 set.iter()
@@ -208,8 +207,8 @@ fn relaxation(c: &mut Criterion) {
 /// uniaxial strain, and the closed-form 2×2 SVD against nalgebra's general SVD.
 fn plasticity(c: &mut Criterion) {
     use nalgebra::SVector;
-    use solidfluid::model::{Model, SolidFluid};
-    use solidfluid::relax::{PlasticRelaxation, PlasticVariant, Relaxation, Svd2};
+    use solidfluid::model::SolidFluid;
+    use solidfluid::relax::{PlasticRelaxation, PlasticVariant, Svd2};
     let al: Solid = presets::aluminium_wilkins();
     let air: Fluid = presets::air();
     let model = SolidFluid::new(al, air);
@@ -243,6 +242,7 @@ fn plasticity(c: &mut Criterion) {
         .collect();
     let mut g = c.benchmark_group("plastic_relaxation");
     g.throughput(Throughput::Elements(N as u64));
+    short(&mut g, 20);
     for (name, variant) in [
         ("instantaneous", PlasticVariant::Instantaneous),
         (
@@ -258,18 +258,7 @@ fn plasticity(c: &mut Criterion) {
         ),
     ] {
         let op = PlasticRelaxation::new(variant).unwrap();
-        g.bench_function(name, |b| {
-            b.iter(|| {
-                states
-                    .iter()
-                    .map(|s| {
-                        let mut s = *s;
-                        op.relax(&model, &mut s, black_box(3e-9))
-                            .map_or(0.0, |_| s[6])
-                    })
-                    .sum::<f64>()
-            })
-        });
+        g.bench_function(name, |b| b.iter(|| relax_all(&model, &op, &states, 3e-9)));
     }
     let blocks: Vec<nalgebra::Matrix2<f64>> = states
         .iter()
@@ -298,5 +287,87 @@ fn plasticity(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, eos, shear, relaxation, plasticity);
+/// Applies `op` over `dt` to a copy of each state; returns the sum of the relaxed states'
+/// components (zero for a failed cell), so that nothing is optimised away.
+fn relax_all<M: Model<f64>, X: Relaxation<f64, M>>(
+    model: &M,
+    op: &X,
+    states: &[M::State],
+    dt: f64,
+) -> f64 {
+    states
+        .iter()
+        .map(|s| {
+            let mut s = *s;
+            op.relax(model, &mut s, black_box(dt))
+                .map_or(0.0, |_| (0..M::State::LEN).map(|k| s[k]).sum::<f64>())
+        })
+        .sum()
+}
+
+/// The whole pressure relaxation operator per mixed cell (equilibrium (56), mixture EOS
+/// (57), reset of the phase energies), on cells whose phase pressures differ as after a
+/// hyperbolic step: water–air (two-fluid model) and aluminium–air (solid–fluid model,
+/// solid from -1 GPa to 6 GPa, slightly strained).
+fn pressure_relaxation(c: &mut Criterion) {
+    use nalgebra::SVector;
+    use solidfluid::model::{SolidFluid, TwoFluid};
+    use solidfluid::relax::PressureRelaxation;
+    let (water, air, al): (Fluid, Fluid, Solid) = (
+        presets::water(),
+        presets::air(),
+        presets::aluminium_wilkins(),
+    );
+    let two = TwoFluid::new(*water.eos(), *air.eos());
+    let solid = SolidFluid::new(al, air);
+    let alpha = |i| 1e-6 + (1.0 - 2e-6) * uniform(i, 40);
+    let p_air = |i| 1e5 * (1.0 + 10.0 * uniform(i, 41));
+    let two_states: Vec<_> = (0..N)
+        .map(|i| {
+            let (rho, p) = (1.2 + 50.0 * uniform(i, 42), 1e5 + 1e8 * uniform(i, 43));
+            let w = SVector::from([alpha(i), 1000.0, rho, 0.0, 0.0, p, p_air(i)]);
+            two.state(&two.local(&w).unwrap())
+        })
+        .collect();
+    let solid_states: Vec<_> = (0..N)
+        .map(|i| {
+            let (j, p) = (1.0 + 0.005 * uniform(i, 44), -1e9 + 7e9 * uniform(i, 45));
+            let w = SVector::from([
+                alpha(i),
+                2700.0 * j,
+                1.2,
+                0.0,
+                0.0,
+                p,
+                p_air(i),
+                j,
+                0.0,
+                0.0,
+                1.0,
+                1.0,
+            ]);
+            solid.state(&solid.local(&w).unwrap())
+        })
+        .collect();
+    let op = PressureRelaxation::default();
+    let mut g = c.benchmark_group("pressure_relaxation");
+    g.throughput(Throughput::Elements(N as u64));
+    short(&mut g, 20);
+    g.bench_function("two_fluid water-air", |b| {
+        b.iter(|| relax_all(&two, &op, &two_states, 1e-9))
+    });
+    g.bench_function("solid_fluid aluminium-air", |b| {
+        b.iter(|| relax_all(&solid, &op, &solid_states, 1e-9))
+    });
+    g.finish();
+}
+
+criterion_group!(
+    benches,
+    eos,
+    shear,
+    relaxation,
+    pressure_relaxation,
+    plasticity
+);
 criterion_main!(benches);

@@ -12,9 +12,7 @@
 use criterion::{BatchSize, Criterion, SamplingMode, Throughput, criterion_group, criterion_main};
 use nalgebra::SVector;
 use solidfluid::model::{GhostFluid, Model, SolidFluid, TwoFluid, Wall};
-use solidfluid::relax::{
-    PlasticRelaxation, PlasticVariant, PressureRelaxation, Relaxation, ResidualSolidReset,
-};
+use solidfluid::relax::{PressureRelaxation, Relaxation};
 use solidfluid::riemann::{Hllc, RiemannSolver};
 use solidfluid::scheme::{
     Boundary, Grid, Grid2, Limiter, PlaneBoundaries, PlaneSettings, PlaneSimulation,
@@ -23,7 +21,7 @@ use solidfluid::scheme::{
 use solidfluid::{Fluid, Solid, StiffenedGas, presets};
 
 mod common;
-use common::short;
+use common::{short, solid_relaxations};
 
 const CELLS: usize = 140;
 
@@ -79,13 +77,7 @@ fn steps(c: &mut Criterion) {
     let impact = SolidFluid::new(cu, air)
         .with_sliding(0.5, Some(GhostFluid::Swapped))
         .unwrap();
-    let relax = (
-        ResidualSolidReset { alpha_max: 0.01 },
-        (
-            PlasticRelaxation::new(PlasticVariant::Instantaneous).unwrap(),
-            PressureRelaxation::default(),
-        ),
-    );
+    let relax = solid_relaxations();
     let heavy = StiffenedGas::new(1.6, 0.0).unwrap();
     let gases = TwoFluid::new(heavy, *air.eos());
     for threads in [1, 2] {

@@ -18,9 +18,7 @@ use criterion::{
 };
 use nalgebra::SVector;
 use solidfluid::model::{Euler, GhostFluid, Model, SolidFluid, TwoFluid};
-use solidfluid::relax::{
-    PlasticRelaxation, PlasticVariant, PressureRelaxation, Relaxation, ResidualSolidReset,
-};
+use solidfluid::relax::{PressureRelaxation, Relaxation};
 use solidfluid::riemann::{Hllc, RiemannSolver};
 use solidfluid::scheme::{
     Boundary, Grid, Limiter, Reconstruction, Settings, Simulation, TimeStepping,
@@ -28,7 +26,7 @@ use solidfluid::scheme::{
 use solidfluid::{Fluid, Solid, StiffenedGas, presets};
 
 mod common;
-use common::short;
+use common::{short, solid_relaxations};
 
 const CELLS: usize = 2000;
 
@@ -77,13 +75,7 @@ fn steps(c: &mut Criterion) {
     let wilkins = SolidFluid::new(al, air)
         .with_sliding(0.5, Some(GhostFluid::Swapped))
         .unwrap();
-    let plastic = (
-        ResidualSolidReset { alpha_max: 0.01 },
-        (
-            PlasticRelaxation::new(PlasticVariant::Instantaneous).unwrap(),
-            PressureRelaxation::default(),
-        ),
-    );
+    let plastic = solid_relaxations();
     let solid = |a: f64, rho: f64, u: f64, v: f64| {
         SVector::from([a, rho, 1.2, u, v, 1e5, 1e5, 1.0, 0.0, 0.0, 1.0, 1.0])
     };

@@ -1024,7 +1024,7 @@ fn tables(points: &[Point], context: &str) -> String {
                 Err(e) => writeln!(
                     s,
                     " failed: {e} |{}",
-                    " |".repeat(4 + extra.matches('|').count())
+                    " |".repeat(3 + extra.matches('|').count())
                 )
                 .unwrap(),
             }

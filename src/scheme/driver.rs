@@ -1,8 +1,7 @@
 //! The generic 1D finite-volume driver.
 
-use super::line::{
-    GHOSTS, LineSweep, Numerics, RelaxMemo, relax, relax_remembering, unknown_state, validate,
-};
+use super::line::{GHOSTS, LineSweep, Numerics, relax, relax_remembering, validate};
+use super::memo::{Memo, unknown_state};
 use super::{
     Boundary, Grid, Reconstruction, Safety, TimeStepping, check_cfl, check_periodic_pair,
     check_stop, checked_step, with_safety,
@@ -37,8 +36,9 @@ pub struct Simulation<T: Real, M: Model<T>, R, X> {
     interior: Option<Vec<M::Local>>,
     /// Scratch buffers, reused every step.
     line: LineSweep<T, M>,
-    /// Each cell's last relaxation.
-    memo: RelaxMemo<M::State>,
+    /// Each cell's last relaxation, and last conversion to a local state.
+    relaxed: Memo<M::State, M::State>,
+    converted: Memo<M::State, M::Local>,
     safety: Safety,
     recoveries: usize,
 }
@@ -95,7 +95,8 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>> Simulati
             steps: 0,
             interior: None,
             line: LineSweep::default(),
-            memo: RelaxMemo::default(),
+            relaxed: Memo::default(),
+            converted: Memo::default(),
             safety: Safety::default(),
             recoveries: 0,
         };
@@ -206,7 +207,24 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>> Simulati
     /// The local states of `states`, or the first invalid cell.
     fn validate(&self, states: &[M::State], time: T) -> Result<Vec<M::Local>> {
         let mut out = Vec::with_capacity(states.len());
-        validate(&self.model, states, &mut out)
+        validate(&self.model, states, None, &mut out)
+            .map_err(|(i, e)| e.at_cell(&[i]).at_time(time.to_f64_lossy()))?;
+        Ok(out)
+    }
+
+    /// [`Self::validate`] of the states after a step, through the memo of conversions
+    /// (`interior`: the local states before the step, whose first fills a fresh memo).
+    fn validate_remembering(
+        &mut self,
+        states: &[M::State],
+        interior: &[M::Local],
+        time: T,
+    ) -> Result<Vec<M::Local>> {
+        let mut out = Vec::with_capacity(states.len());
+        let memo = self
+            .converted
+            .slices_mut(states.len(), unknown_state(), interior[0]);
+        validate(&self.model, states, Some(memo), &mut out)
             .map_err(|(i, e)| e.at_cell(&[i]).at_time(time.to_f64_lossy()))?;
         Ok(out)
     }
@@ -280,14 +298,14 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>> Simulati
             dt / self.grid.dx(),
         );
         let relaxed = if self.relaxation.independent_of_dt() {
-            let memo = self.memo.slices_mut(n, unknown_state());
+            let memo = self.relaxed.slices_mut(n, unknown_state(), unknown_state());
             relax_remembering(&num, &mut line.next, dt, memo)
         } else {
             relax(&num, &mut line.next, dt)
         };
         let result = relaxed
             .map_err(|(i, e)| Error::from(e.at_cell(&[i]).at_time(t_new.to_f64_lossy())))
-            .and_then(|()| self.validate(&line.next, t_new));
+            .and_then(|()| self.validate_remembering(&line.next, &interior, t_new));
         match result {
             Ok(locals) => {
                 std::mem::swap(&mut self.states, &mut line.next);

@@ -2,6 +2,7 @@
 //! driver ([`super::Simulation`]) and every line of the 2D driver
 //! ([`super::PlaneSimulation`]).
 
+use super::memo::{MemoSlices, recall};
 use super::{Boundary, Limiter, Reconstruction};
 use crate::model::{GhostFluid, Model, Vector};
 use crate::relax::Relaxation;
@@ -297,75 +298,22 @@ fn hancock<T: Real, M: Model<T>>(
     }
 }
 
-/// The last input and result of the relaxations of every cell of a grid (or of one
-/// frame of it), for operators independent of `dt` ([`Relaxation::independent_of_dt`]).
-/// Relaxing is deterministic, so a cell whose input equals its last one bit for bit
-/// takes its last result: the same bits as relaxing it again, at the cost of a
-/// comparison. Empty until the first relaxation; never stale, since it maps inputs to
-/// results of a fixed operator.
-#[derive(Debug, Clone)]
-pub(crate) struct RelaxMemo<S> {
-    inputs: Vec<S>,
-    results: Vec<S>,
-}
-
-impl<S> Default for RelaxMemo<S> {
-    fn default() -> Self {
-        RelaxMemo {
-            inputs: Vec::new(),
-            results: Vec::new(),
-        }
-    }
-}
-
-impl<S: Copy> RelaxMemo<S> {
-    /// The inputs and results of a grid of `n` cells (in the layout of its states),
-    /// holding `unknown` (a state no input equals) until a cell is first relaxed.
-    pub(crate) fn slices_mut(&mut self, n: usize, unknown: S) -> (&mut [S], &mut [S]) {
-        if self.inputs.len() != n {
-            self.inputs = vec![unknown; n];
-            self.results = vec![unknown; n];
-        }
-        (&mut self.inputs, &mut self.results)
-    }
-}
-
-/// [`relax`] of `states`, through the memo's `inputs` and `results` for them (same
-/// length) when the operators are independent of `dt`.
+/// [`relax`] of `states`, through `memo` (the last inputs and results of these cells)
+/// when the operators are independent of `dt` ([`Relaxation::independent_of_dt`]).
 pub(crate) fn relax_remembering<T: Real, M: Model<T>, R, X: Relaxation<T, M>>(
     num: &Numerics<'_, M, R, X>,
     states: &mut [M::State],
     dt: T,
-    (inputs, results): (&mut [M::State], &mut [M::State]),
+    (inputs, results): MemoSlices<'_, M::State, M::State>,
 ) -> Result<(), (usize, StateError)> {
     for (i, s) in states.iter_mut().enumerate() {
-        if same_bits(s, &inputs[i]) {
-            *s = results[i];
-        } else {
-            let input = *s;
-            num.relaxation.relax(num.model, s, dt).map_err(|e| (i, e))?;
-            inputs[i] = input;
-            results[i] = *s;
-        }
+        *s = recall(s, (&mut inputs[i], &mut results[i]), |input| {
+            let mut out = *input;
+            num.relaxation.relax(num.model, &mut out, dt).map(|()| out)
+        })
+        .map_err(|e| (i, e))?;
     }
     Ok(())
-}
-
-/// Whether two states are equal bit for bit (`==` would take `-0.0` for `0.0`, and
-/// the sign of a zero can change a result, e.g. through `signum`).
-#[inline]
-fn same_bits<T: Real, S: Vector<T>>(a: &S, b: &S) -> bool {
-    (0..S::LEN).all(|k| a[k].to_f64_lossy().to_bits() == b[k].to_f64_lossy().to_bits())
-}
-
-/// The memo's empty entry: all components NaN. Only an all-NaN input (never a physical
-/// state; it fails the validation that follows the relaxations) could match it.
-pub(crate) fn unknown_state<T: Real, S: Vector<T>>() -> S {
-    let mut s = S::zeros();
-    for k in 0..S::LEN {
-        s[k] = T::nan();
-    }
-    s
 }
 
 /// Applies the relaxations to every state of `states`; the error names the index of the
@@ -381,16 +329,30 @@ pub(crate) fn relax<T: Real, M: Model<T>, R, X: Relaxation<T, M>>(
     Ok(())
 }
 
-/// The local states of `states`, or the index of the first invalid one.
+/// The local states of `states`, or the index of the first invalid one; through `memo`
+/// (the last inputs and results of these cells) when given.
 pub(crate) fn validate<T: Real, M: Model<T>>(
     model: &M,
     states: &[M::State],
+    memo: Option<MemoSlices<'_, M::State, M::Local>>,
     out: &mut Vec<M::Local>,
 ) -> Result<(), (usize, StateError)> {
     out.clear();
-    for (i, s) in states.iter().enumerate() {
-        let local = model.local_of_state(s).map_err(|e| (i, e))?;
-        out.push(local);
+    match memo {
+        Some((inputs, results)) => {
+            for (i, s) in states.iter().enumerate() {
+                let local = recall(s, (&mut inputs[i], &mut results[i]), |s| {
+                    model.local_of_state(s)
+                })
+                .map_err(|e| (i, e))?;
+                out.push(local);
+            }
+        }
+        None => {
+            for (i, s) in states.iter().enumerate() {
+                out.push(model.local_of_state(s).map_err(|e| (i, e))?);
+            }
+        }
     }
     Ok(())
 }

@@ -23,6 +23,7 @@
 
 mod driver;
 mod line;
+mod memo;
 mod plane;
 
 pub use driver::{Settings, Simulation};

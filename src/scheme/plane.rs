@@ -6,9 +6,8 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 use rayon::prelude::*;
 
-use super::line::{
-    GHOSTS, LineSweep, Numerics, RelaxMemo, relax, relax_remembering, unknown_state,
-};
+use super::line::{GHOSTS, LineSweep, Numerics, relax, relax_remembering};
+use super::memo::{Memo, recall, unknown_state};
 use super::{
     Boundary, Grid, Reconstruction, Safety, TimeStepping, check_cfl, check_periodic_pair,
     check_stop, checked_step, with_safety,
@@ -139,6 +138,24 @@ impl Axis {
     }
 }
 
+/// What [`PlaneSimulation`] remembers of each cell in one frame ([`super::memo`]): the
+/// last relaxation, and the last conversion to a local state (after either sweep in
+/// that frame).
+#[derive(Debug, Clone)]
+struct FrameMemos<S, L> {
+    relaxed: Memo<S, S>,
+    converted: Memo<S, L>,
+}
+
+impl<S, L> Default for FrameMemos<S, L> {
+    fn default() -> Self {
+        FrameMemos {
+            relaxed: Memo::default(),
+            converted: Memo::default(),
+        }
+    }
+}
+
 /// A 2D plane simulation: model `M`, Riemann solver `R` and relaxations `X` on a
 /// [`Grid2`], by dimensional splitting (model spec §7.4).
 ///
@@ -181,9 +198,9 @@ pub struct PlaneSimulation<T: Real, M: Model<T>, R, X> {
     recoveries: usize,
     // Work buffers, reused every step.
     spare: Vec<M::State>,
-    /// Each cell's last relaxation in each frame (indexed by [`Axis`]): the relaxations
-    /// act on the states as held in the frame of the step's second sweep.
-    memos: [RelaxMemo<M::State>; 2],
+    /// Each cell's last relaxation and conversion to a local state in each frame
+    /// (indexed by [`Axis`]).
+    memos: [FrameMemos<M::State, M::Local>; 2],
     frame: Vec<M::State>,
     swept: Vec<M::State>,
 }
@@ -459,26 +476,29 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
         let mut input = std::mem::take(&mut self.frame);
         let mut out = std::mem::take(&mut self.swept);
         let mut spare = std::mem::take(&mut self.spare);
+        let mut memos = std::mem::take(&mut self.memos[second as usize]);
         let result = match first {
             Axis::X => self.two_sweeps(
                 first,
                 &self.states,
                 locals,
-                dt,
-                t_new,
+                (dt, t_new),
                 (&mut out, &mut spare),
+                &mut memos.converted,
             ),
             Axis::Y => {
                 self.transform(&self.states, Axis::X, &mut input);
-                self.two_sweeps(first, &input, locals, dt, t_new, (&mut out, &mut spare))
+                self.two_sweeps(
+                    first,
+                    &input,
+                    locals,
+                    (dt, t_new),
+                    (&mut out, &mut spare),
+                    &mut memos.converted,
+                )
             }
         }
-        .and_then(|()| {
-            let mut memo = std::mem::take(&mut self.memos[second as usize]);
-            let locals = self.relax_and_validate(&mut out, second, dt, t_new, &mut memo);
-            self.memos[second as usize] = memo;
-            locals
-        });
+        .and_then(|()| self.relax_and_validate(&mut out, second, dt, t_new, &mut memos, locals[0]));
         if result.is_ok() {
             match second {
                 Axis::X => std::mem::swap(&mut self.states, &mut out),
@@ -492,6 +512,7 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
         self.frame = input;
         self.swept = out;
         self.spare = spare;
+        self.memos[second as usize] = memos;
         result.map(|l| (second, l))
     }
 
@@ -509,27 +530,32 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
         // x then y: the result is held in the y frame; y then x: in the x frame.
         let (mut xy, mut yx) = (Vec::new(), Vec::new());
         let mut spare = std::mem::take(&mut self.spare);
+        let mut memos = std::mem::take(&mut self.memos);
+        let [memos_x, memos_y] = &mut memos;
         let swept = self
             .two_sweeps(
                 Axis::X,
                 &self.states,
                 locals_x,
-                dt,
-                t_new,
+                (dt, t_new),
                 (&mut xy, &mut spare),
+                &mut memos_y.converted,
             )
             .and_then(|()| {
                 self.two_sweeps(
                     Axis::Y,
                     &frame_y,
                     &locals_y,
-                    dt,
-                    t_new,
+                    (dt, t_new),
                     (&mut yx, &mut spare),
+                    &mut memos_x.converted,
                 )
             });
         self.spare = spare;
-        swept?;
+        if let Err(e) = swept {
+            self.memos = memos;
+            return Err(e);
+        }
         self.transform(&xy, Axis::Y, &mut frame_y);
         let half = T::lit(0.5);
         let mut mean: Vec<M::State> = frame_y
@@ -537,9 +563,9 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
             .zip(yx.par_iter())
             .map(|(a, b)| (*a + *b) * half)
             .collect();
-        let mut memo = std::mem::take(&mut self.memos[Axis::X as usize]);
-        let locals = self.relax_and_validate(&mut mean, Axis::X, dt, t_new, &mut memo);
-        self.memos[Axis::X as usize] = memo;
+        let locals =
+            self.relax_and_validate(&mut mean, Axis::X, dt, t_new, &mut memos[0], locals_x[0]);
+        self.memos = memos;
         let locals = locals?;
         self.states = mean;
         Ok((Axis::X, locals))
@@ -547,15 +573,16 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
 
     /// Sweeps in the frame `first` then in the other one, from `input` (held in frame
     /// `first`, validated as `locals`); `out` receives the result in the other frame,
-    /// not yet relaxed; `swept` is scratch.
+    /// not yet relaxed; `swept` is scratch; the second sweep's conversions go through
+    /// `converted`. The step is `dt`, ending at `t_new`.
     fn two_sweeps(
         &self,
         first: Axis,
         input: &[M::State],
         locals: &[M::Local],
-        dt: T,
-        t_new: T,
+        (dt, t_new): (T, T),
         (out, swept): (&mut Vec<M::State>, &mut Vec<M::State>),
+        converted: &mut Memo<M::State, M::Local>,
     ) -> Result<()> {
         let second = first.other();
         // `sweep_lines` overwrites every cell of its output: the copies only size it.
@@ -563,7 +590,7 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
         swept.extend_from_slice(input);
         self.sweep_lines(first, input, locals, swept, dt);
         self.transform(swept, first, out);
-        let mid = self.validate_repairing(out, second, t_new)?;
+        let mid = self.validate_repairing(out, second, t_new, converted, locals[0])?;
         swept.clear();
         swept.extend_from_slice(out);
         self.sweep_lines(second, swept, &mid, out, dt);
@@ -578,12 +605,16 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
         axis: Axis,
         dt: T,
         t_new: T,
-        memo: &mut RelaxMemo<M::State>,
+        memos: &mut FrameMemos<M::State, M::Local>,
+        filler: M::Local,
     ) -> Result<Vec<M::Local>> {
         let (_, len) = self.lines(axis);
         let num = self.numerics();
         let failure = if self.relaxation.independent_of_dt() {
-            let (inputs, results) = memo.slices_mut(states.len(), unknown_state());
+            let (inputs, results) =
+                memos
+                    .relaxed
+                    .slices_mut(states.len(), unknown_state(), unknown_state());
             states
                 .par_chunks_mut(len)
                 .zip(inputs.par_chunks_mut(len).zip(results.par_chunks_mut(len)))
@@ -607,7 +638,15 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
                 .at_time(t_new.to_f64_lossy())
                 .into());
         }
-        self.validate(states, axis, t_new)
+        let model = &self.model;
+        let (inputs, results) = memos
+            .converted
+            .slices_mut(states.len(), unknown_state(), filler);
+        let items = states
+            .par_iter()
+            .zip(inputs.par_iter_mut().zip(results.par_iter_mut()))
+            .map(|(s, last)| recall(s, last, |s| model.local_of_state(s)).ok());
+        collect_all(items).ok_or_else(|| self.first_error(states, axis, t_new))
     }
 
     fn numerics(&self) -> Numerics<'_, M, R, X> {
@@ -679,18 +718,24 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
     /// equilibrium with the mixture EOS, the residual-solid reset, instantaneous
     /// plasticity) act, the finite-rate ones do not, and the total energy decides the
     /// pressure. Admissible states are left alone.
+    ///
+    /// Conversions go through `memo` (`filler`: any valid local state, for a fresh memo).
     fn validate_repairing(
         &self,
         states: &mut [M::State],
         axis: Axis,
         time: T,
+        memo: &mut Memo<M::State, M::Local>,
+        filler: M::Local,
     ) -> Result<Vec<M::Local>> {
         let model = &self.model;
         let num = self.numerics();
         let convert = |s: &M::State| model.local_of_state(s);
+        let (inputs, results) = memo.slices_mut(states.len(), unknown_state(), filler);
         let repaired = states
             .par_iter_mut()
-            .map(|s| match convert(s) {
+            .zip(inputs.par_iter_mut().zip(results.par_iter_mut()))
+            .map(|(s, last)| match recall(s, last, convert) {
                 Ok(l) => Ok(l),
                 Err(_) => {
                     let mut fixed = *s;

@@ -221,7 +221,10 @@ fn check_solution(l: &Side, r: &Side, rp: &StiffenedGasRiemann) -> Result<(), Te
             prop_assert!(head <= tail && tail <= u + 64.0 * EPS * vs);
             check_isentropic(l, star_l, pi_l, 4.0 * EPS * pi_l, 1.0, vs)?;
             for frac in [0.0, 0.25, 0.5, 0.75, 1.0] {
-                let xi = head + frac * (tail - head);
+                // Next to a vacuum the tail u* - c* may round to u*, the contact, and the
+                // interpolation to just past it, into the right material: the left fan
+                // ends at the contact, which `sample` gives to the left.
+                let xi = (head + frac * (tail - head)).min(u);
                 let (w, is_left) = rp.sample(xi);
                 prop_assert!(is_left);
                 let (pi, dpi) = shifted(l, w);
@@ -253,7 +256,10 @@ fn check_solution(l: &Side, r: &Side, rp: &StiffenedGasRiemann) -> Result<(), Te
             prop_assert!(tail <= head && u - 64.0 * EPS * vs <= tail);
             check_isentropic(r, star_r, pi_r, 4.0 * EPS * pi_r, -1.0, vs)?;
             for frac in [0.0, 0.25, 0.5, 0.75, 1.0] {
-                let xi = tail + frac * (head - tail);
+                // Next to a vacuum the tail u* + c* may round to u*, the contact (and the
+                // interpolation to just before it), which `sample` gives to the left: the
+                // right fan starts just after it.
+                let xi = (tail + frac * (head - tail)).max(u.next_up());
                 let (w, is_left) = rp.sample(xi);
                 prop_assert!(!is_left);
                 let (pi, dpi) = shifted(r, w);
@@ -266,18 +272,28 @@ fn check_solution(l: &Side, r: &Side, rp: &StiffenedGasRiemann) -> Result<(), Te
         }
     };
 
-    // The contact: p and u continuous, the materials on their own sides.
-    let (wl, left_mat) = rp.sample(0.5 * (inner_l + u));
-    let (wr, right_is_left) = rp.sample(0.5 * (inner_r + u));
-    prop_assert!(left_mat && !right_is_left);
-    if inner_l < u {
-        prop_assert_eq!(wl, star_l);
+    // The contact: the materials on their own sides (`sample` gives the contact itself
+    // to the left), and the star states, with their common p and u, between the contact
+    // and the inner waves. Next to a vacuum an inner wave may round onto the contact (or
+    // to an adjacent double): then no double lies strictly between them, there is no
+    // star region to sample on that side, and the fans' checks above reach the contact.
+    prop_assert!(rp.sample(u).1 && !rp.sample(u.next_up()).1);
+    let strictly_between = |a: f64, b: f64| {
+        let m = 0.5 * (a + b);
+        (a < m && m < b).then_some(m)
+    };
+    let wl = strictly_between(inner_l, u).map(|xi| rp.sample(xi));
+    let wr = strictly_between(u, inner_r).map(|xi| rp.sample(xi));
+    if let Some(wl) = wl {
+        prop_assert_eq!(wl, (star_l, true));
     }
-    if inner_r > u {
-        prop_assert_eq!(wr, star_r);
+    if let Some(wr) = wr {
+        prop_assert_eq!(wr, (star_r, false));
     }
-    prop_assert_eq!(wl.p, wr.p);
-    prop_assert_eq!(wl.u, wr.u);
+    if let (Some((wl, _)), Some((wr, _))) = (wl, wr) {
+        prop_assert_eq!(wl.p, wr.p);
+        prop_assert_eq!(wl.u, wr.u);
+    }
     // Far away, the initial states.
     prop_assert_eq!(rp.sample(f64::NEG_INFINITY), (l.s, true));
     prop_assert_eq!(rp.sample(f64::INFINITY), (r.s, false));
@@ -774,6 +790,15 @@ fn side() -> impl Strategy<Value = Side> {
         })
 }
 
+/// The number of random cases: `PROPTEST_CASES` if set (`ProptestConfig::with_cases`
+/// alone would override it), else `default`.
+fn cases(default: u32) -> u32 {
+    std::env::var("PROPTEST_CASES")
+        .ok()
+        .and_then(|n| n.parse().ok())
+        .unwrap_or(default)
+}
+
 /// The lowest admissible star pressure, `-min(p_inf,L, p_inf,R)`.
 fn p_min(l: &Side, r: &Side) -> f64 {
     -l.p_inf.min(r.p_inf)
@@ -787,7 +812,7 @@ fn mirror(s: &Side) -> Side {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(4000))]
+    #![proptest_config(ProptestConfig::with_cases(cases(4000)))]
 
     /// Every solution satisfies RH across its shocks, the isentrope and Riemann invariant
     /// across its rarefactions, and p, u continuity across the contact; the solver reports
@@ -812,7 +837,7 @@ proptest! {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(2000))]
+    #![proptest_config(ProptestConfig::with_cases(cases(2000)))]
 
     /// Mirroring the problem (swap the sides, negate the velocities) mirrors the solution:
     /// p*(mirror) = p*, u*(mirror) = -u*, the star densities swap, and the state at -xi is

@@ -75,18 +75,36 @@
 //!
 //! Each `f_K` is increasing and concave in `p`, so `f` has at most one root. The root must
 //! keep **both** sides admissible, `p* + p_inf,K > 0`, i.e. `p* > p_min = -min(p_inf,L,
-//! p_inf,R)`: with `p_inf > 0` the star pressure may be negative (a liquid in tension).
-//! At `p = p_min` the side with the smaller `p_inf` has `pi = 0`, that is zero density
-//! (vacuum). So a solution without vacuum exists if and only if `f(p_min) < 0`, the
-//! *pressure-positivity condition*; for two ideal gases it is Toro's (4.40),
-//! `u_R - u_L < 2 c_L/(gamma_L - 1) + 2 c_R/(gamma_R - 1)`. When it fails,
-//! [`StiffenedGasRiemann::new`] returns an error instead of a vacuum solution.
+//! p_inf,R)` (the larger of the two bounds `-p_inf,K`): with `p_inf > 0` the star
+//! pressure may be negative (a liquid in tension). At `p = p_min` the side `V` with the
+//! smaller `p_inf` has `pi = 0`, that is zero density (vacuum), and its rarefaction has
+//! changed the velocity by its whole escape speed, `f_V(p_min) = -2 c_V/(gamma_V - 1)`.
+//! The other side `O` still has `pi = p_inf,O - p_inf,V >= 0` there. So a solution
+//! without vacuum exists if and only if `f(p_min) < 0`, the *pressure-positivity
+//! condition*,
+//!
+//! ```text
+//! u_R - u_L < 2 c_V/(gamma_V - 1) - f_O(p_min),
+//! f_O(p_min) = 2 c_O/(gamma_O - 1) [((p_inf,O - p_inf,V)/pi_O)^((gamma_O-1)/(2 gamma_O)) - 1]   (p_O >= p_min),
+//! ```
+//!
+//! (the shock branch of `f_O` if `p_O < p_min`, a side in deep tension). Only for equal
+//! `p_inf` (two ideal gases: Toro's (4.40)) is `-f_O(p_min)` the other escape speed
+//! `2 c_O/(gamma_O - 1)`; for `p_inf,O > p_inf,V` it is smaller. When the condition
+//! fails, [`StiffenedGasRiemann::new`] returns an error instead of a vacuum solution.
 //!
 //! The unknown of the iteration is `q = p - p_min >= 0`, the shifted pressure of the
 //! side with the smaller `p_inf`, so that near-vacuum star states keep their relative
-//! accuracy. Newton's method starts from Toro's PVRS guess (4.47) and is safeguarded by
-//! bisection inside a bracket `[0, q_hi]` with `f(0) < 0 <= f(q_hi)`, so it converges for
-//! every admissible input.
+//! accuracy. Just inside the condition the root may be extremely small: for
+//! `gamma_V = 1.05`, `f_V` grows like `q^0.024`, and a velocity jump 0.5 m/s below the
+//! limit (out of 2000) puts the root at `q = 1e-125` Pa. Newton's method starts from
+//! Toro's PVRS guess (4.47) and is safeguarded, `rtsafe`-style, by a bisection that is
+//! geometric across the decades, inside a bracket `[q_tiny, q_hi]` with
+//! `f(q_tiny) < 0 <= f(q_hi)`, `q_tiny` the smallest positive double; so it converges in
+//! a few dozen steps for every admissible input. A root below `q_tiny` (a star state
+//! closer to vacuum than `f64` resolves) is accepted as `q_tiny` where `f(q_tiny)` is
+//! within rounding of zero, and is otherwise an error, as is a star density that
+//! underflows to zero.
 
 use crate::error::check_param;
 use crate::{Error, Result, StateError};
@@ -159,10 +177,9 @@ impl Side {
             (f, df)
         } else {
             // Rarefaction: f = 2c/(gamma-1) [(pi/pi_K)^((gamma-1)/(2 gamma)) - 1].
-            let ratio = pi / self.pi;
             let exponent = (g - 1.0) / (2.0 * g);
-            let f = 2.0 * self.c / (g - 1.0) * (ratio.powf(exponent) - 1.0);
-            let df = ratio.powf(-(g + 1.0) / (2.0 * g)) / (self.state.rho * self.c);
+            let f = 2.0 * self.c / (g - 1.0) * (ratio_pow(pi, self.pi, exponent) - 1.0);
+            let df = ratio_pow(pi, self.pi, -(g + 1.0) / (2.0 * g)) / (self.state.rho * self.c);
             (f, df)
         }
     }
@@ -175,7 +192,7 @@ impl Side {
             let k = (g - 1.0) / (g + 1.0);
             self.state.rho * (ratio + k) / (k * ratio + 1.0)
         } else {
-            self.state.rho * ratio.powf(1.0 / g)
+            self.state.rho * ratio_pow(pi_star, self.pi, 1.0 / g)
         }
     }
 }
@@ -235,6 +252,10 @@ impl StiffenedGasRiemann {
     /// * [`Error::NonPhysicalState`] for the variable `u_R - u_L` if the data violate the
     ///   pressure-positivity condition `f(p_min) < 0`: the two waves would create a
     ///   vacuum (see the module documentation);
+    ///   The same error (with another message) if `f(p_min) < 0` but the star state is
+    ///   closer to that vacuum than `f64` resolves: `p* + p_inf` below the smallest
+    ///   positive double with `f` there not yet within rounding of zero, or a star
+    ///   density that underflows to zero;
     /// * [`Error::NoConvergence`] if the safeguarded Newton iteration does not converge
     ///   (not expected for admissible data; the residual is in m s⁻¹).
     pub fn new(
@@ -291,10 +312,10 @@ impl StiffenedGasRiemann {
         // Upper end of the bracket: double q until f >= 0 (f grows like sqrt(q)).
         let mut hi = (left.state.p.max(right.state.p) + p_inf_min).max(f64::MIN_POSITIVE);
         let mut doublings = 0;
-        loop {
+        let f_hi = loop {
             let (f, _, _) = eval(hi);
             if f >= 0.0 {
-                break;
+                break f;
             }
             hi *= 2.0;
             doublings += 1;
@@ -305,25 +326,42 @@ impl StiffenedGasRiemann {
                     residual: f.abs(),
                 });
             }
-        }
+        };
 
-        // Toro's PVRS first guess (4.47), shifted to q, kept inside the bracket.
-        let pvrs = 0.5 * (left.state.p + right.state.p)
-            - 0.125 * du * (left.state.rho + right.state.rho) * (left.c + right.c);
-        let guess = pvrs + p_inf_min;
-        let (q_star, iterations) = newton(eval, 0.0, hi, guess)?;
+        // Lower end of the bracket: the smallest positive double. A root in (0, q_tiny)
+        // would be a star state closer to vacuum than f64 resolves; it is accepted as
+        // q_tiny only where f(q_tiny) is within rounding of zero.
+        let q_tiny = f64::from_bits(1);
+        let (f_tiny, _, noise_tiny) = eval(q_tiny);
+        let (q_star, iterations) = if f_tiny < 0.0 {
+            // Toro's PVRS first guess (4.47), shifted to q, kept inside the bracket.
+            let pvrs = 0.5 * (left.state.p + right.state.p)
+                - 0.125 * du * (left.state.rho + right.state.rho) * (left.c + right.c);
+            let guess = pvrs + p_inf_min;
+            newton(eval, (q_tiny, f_tiny), (hi, f_hi), guess)?
+        } else if f_tiny <= noise_tiny {
+            (q_tiny, 1)
+        } else {
+            return Err(unresolved_vacuum(du));
+        };
 
         let pi_l = q_star + offset_l;
         let pi_r = q_star + offset_r;
         let (fl, _) = left.pressure_function(pi_l);
         let (fr, _) = right.pressure_function(pi_r);
+        let rho_star_l = left.star_density(pi_l);
+        let rho_star_r = right.star_density(pi_r);
+        if !(rho_star_l > 0.0 && rho_star_r > 0.0) {
+            // (q_star >= q_tiny > 0, but (pi*/pi_K)^(1/gamma) may still underflow.)
+            return Err(unresolved_vacuum(du));
+        }
         Ok(StiffenedGasRiemann {
             left,
             right,
             p_star: q_star - p_inf_min,
             u_star: 0.5 * (left.state.u + right.state.u) + 0.5 * (fr - fl),
-            rho_star_l: left.star_density(pi_l),
-            rho_star_r: right.star_density(pi_r),
+            rho_star_l,
+            rho_star_r,
             pi_star_l: pi_l,
             pi_star_r: pi_r,
             iterations,
@@ -423,7 +461,7 @@ impl StiffenedGasRiemann {
 
     /// Sound speed in the star region on side `s` after a rarefaction.
     fn star_sound_speed(&self, s: &Side, pi_star: f64) -> f64 {
-        s.c * (pi_star / s.pi).powf((s.gamma - 1.0) / (2.0 * s.gamma))
+        s.c * ratio_pow(pi_star, s.pi, (s.gamma - 1.0) / (2.0 * s.gamma))
     }
 
     /// The state at `xi = (x - x0)/t` (m s⁻¹), and `true` if it is the left material
@@ -468,6 +506,7 @@ impl StiffenedGasRiemann {
                         w,
                         2.0 / (g + 1.0) * (s.c + 0.5 * (g - 1.0) * s.state.u + xi),
                         star,
+                        self.pi_star_l,
                     )
                 }
             }
@@ -502,6 +541,7 @@ impl StiffenedGasRiemann {
                         w,
                         2.0 / (g + 1.0) * (-s.c + 0.5 * (g - 1.0) * s.state.u + xi),
                         star,
+                        self.pi_star_r,
                     )
                 }
             }
@@ -530,15 +570,18 @@ impl StiffenedGasRiemann {
 }
 
 /// The state inside a rarefaction fan of side `s` from `w = c/c_K` and the velocity `u`;
-/// `star` is the state at the fan's tail.
+/// `star` is the state at the fan's tail and `pi_star` its accurate `p* + p_inf`.
 ///
 /// Inside the fan `w` lies in `[c*/c_K, 1]`. At the tail of a fan that ends next to a
 /// vacuum (`c* -> 0`, the tail speed `u* - c*` equal to `u*` in floating point) the
 /// rounding of its affine formula can fall below `c*/c_K`, even below zero (which `powf`
 /// turns into NaN). There the fan has reached its tail: the star state is returned.
-fn fan_state(s: &Side, w: f64, u: f64, star: GasState) -> GasState {
+///
+/// (`w_tail` is computed from `pi_star`, not from the rounded `star.p + p_inf`, which near
+/// a vacuum with `p_inf > 0` may be zero or negative.)
+fn fan_state(s: &Side, w: f64, u: f64, star: GasState, pi_star: f64) -> GasState {
     let g = s.gamma;
-    let w_tail = ((star.p + s.p_inf) / s.pi).powf((g - 1.0) / (2.0 * g));
+    let w_tail = ratio_pow(pi_star, s.pi, (g - 1.0) / (2.0 * g));
     if w <= w_tail {
         return star;
     }
@@ -548,6 +591,32 @@ fn fan_state(s: &Side, w: f64, u: f64, star: GasState) -> GasState {
         u,
         p: pi - s.p_inf,
     }
+}
+
+/// `(pi/pi_k)^e` for `pi >= 0`, `pi_k > 0`, accurate also where the ratio is not a normal
+/// number: next to a vacuum `pi` may be subnormal, and `pi/pi_k` then loses its relative
+/// accuracy or underflows to zero, whereas `pi^e/pi_k^e` (`|e| <= 1` here, so neither
+/// power overflows) keeps it.
+fn ratio_pow(pi: f64, pi_k: f64, e: f64) -> f64 {
+    let ratio = pi / pi_k;
+    if ratio.is_normal() || pi == 0.0 {
+        ratio.powf(e)
+    } else {
+        pi.powf(e) / pi_k.powf(e)
+    }
+}
+
+/// The error for a star state that f64 cannot hold: `p* + p_inf` or the star density on
+/// the vacuum side below the smallest positive double, although `f(p_min) < 0`.
+fn unresolved_vacuum(du: f64) -> Error {
+    StateError::new(
+        "u_R - u_L",
+        du,
+        "the velocity jump is so close to the pressure-positivity limit that the star \
+         state is closer to a vacuum than f64 resolves (p* + p_inf or rho* below the \
+         smallest positive double on the side of smaller p_inf)",
+    )
+    .into()
 }
 
 /// Checks one side's data, naming the offending parameter (`{name}.rho`, `gamma{suffix}`, ...).
@@ -598,22 +667,49 @@ fn validate_side(
 }
 
 /// Safeguarded Newton iteration for the increasing function `eval` on `[lo, hi]` with
-/// `f(lo) < 0 <= f(hi)`, from `guess`. Returns the root and the iterations used.
+/// `0 < lo < hi`, `f(lo) < 0 <= f(hi)` (`f_lo`, `f_hi` given), from `guess`. Returns the
+/// root and the iterations used.
 ///
-/// A Newton step that leaves the bracket, or a non-finite one, is replaced by bisection.
-/// It stops when `|f|` is below the rounding bound returned by `eval`, or when the step
-/// or the bracket is below `4 eps q`.
+/// The bracket may span hundreds of decades (next to a vacuum the root can be
+/// `1e-125` Pa above `p_min` while `hi` is `1e7` Pa), so its bisection is geometric,
+/// `sqrt(lo hi)`, while `hi > 2 lo`: that takes `log2` of the number of binades, at most
+/// about 11 steps for any `f64` bracket, to come within a factor 2, where an arithmetic
+/// bisection would need one step per binade (up to 2100). Near a vacuum `f` behaves like
+/// `q^k` with `k = (gamma - 1)/(2 gamma)` as small as 0.024: Newton's tangent then
+/// overshoots below `lo` from the right and creeps up by a factor about `1/k` per step from
+/// the left. So, as in *Numerical Recipes*' `rtsafe`, a Newton step is taken only if it
+/// stays inside the bracket and is at most half the step before the previous one;
+/// otherwise the bracket is bisected. Each pair of steps thus at least halves the step,
+/// and the iteration ends in well under [`MAX_ITERATIONS`].
+///
+/// It stops when `|f|` is below the rounding bound returned by `eval`, when a Newton step
+/// is below `4 eps q`, or when the bracket is that narrow (or `lo`, `hi` are adjacent
+/// doubles); then the end of the bracket with the smaller `|f|` is returned.
 fn newton(
     eval: impl Fn(f64) -> (f64, f64, f64),
-    mut lo: f64,
-    mut hi: f64,
+    (mut lo, mut f_lo): (f64, f64),
+    (mut hi, mut f_hi): (f64, f64),
     guess: f64,
 ) -> Result<(f64, usize)> {
+    let bisect = |lo: f64, hi: f64| {
+        if hi > 2.0 * lo {
+            // Both square roots are normal numbers, so the product keeps its accuracy.
+            lo.sqrt() * hi.sqrt()
+        } else {
+            lo + 0.5 * (hi - lo)
+        }
+    };
+    let better_end = |lo: f64, f_lo: f64, hi: f64, f_hi: f64| {
+        if f_lo.abs() < f_hi.abs() { lo } else { hi }
+    };
     let mut q = if guess > lo && guess < hi {
         guess
     } else {
-        0.5 * (lo + hi)
+        bisect(lo, hi)
     };
+    // The last two steps, as in rtsafe (infinite: the first Newton step is free).
+    let mut step_old = f64::INFINITY;
+    let mut step_last = f64::INFINITY;
     let mut residual = f64::INFINITY;
     for iteration in 1..=MAX_ITERATIONS {
         let (f, df, noise) = eval(q);
@@ -622,23 +718,34 @@ fn newton(
             return Ok((q, iteration));
         }
         if f < 0.0 {
-            lo = q;
+            (lo, f_lo) = (q, f);
         } else {
-            hi = q;
+            (hi, f_hi) = (q, f);
         }
-        let tol = 4.0 * f64::EPSILON * q;
-        let step = q - f / df;
-        if step.is_finite() && step > lo && step < hi {
-            if (step - q).abs() <= tol {
-                return Ok((step, iteration));
+        if hi - lo <= 4.0 * f64::EPSILON * hi {
+            return Ok((better_end(lo, f_lo, hi, f_hi), iteration));
+        }
+        let newton_step = q - f / df;
+        let step = if newton_step.is_finite()
+            && newton_step > lo
+            && newton_step < hi
+            && (newton_step - q).abs() <= 0.5 * step_old.abs()
+        {
+            if (newton_step - q).abs() <= 4.0 * f64::EPSILON * q {
+                return Ok((newton_step, iteration));
             }
-            q = step;
+            newton_step
         } else {
-            if hi - lo <= tol {
-                return Ok((q, iteration));
+            let mid = bisect(lo, hi);
+            if !(mid > lo && mid < hi) {
+                // Adjacent doubles.
+                return Ok((better_end(lo, f_lo, hi, f_hi), iteration));
             }
-            q = 0.5 * (lo + hi);
-        }
+            mid
+        };
+        step_old = step_last;
+        step_last = step - q;
+        q = step;
     }
     Err(Error::NoConvergence {
         solver: SOLVER,

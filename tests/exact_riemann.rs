@@ -58,7 +58,10 @@ fn toro_f(k: &Side, p: f64) -> f64 {
         let b = (g - 1.0) / (g + 1.0) * pk;
         (pp - pk) * (a / (pp + b)).sqrt()
     } else {
-        2.0 * k.c() / (g - 1.0) * ((pp / pk).powf((g - 1.0) / (2.0 * g)) - 1.0)
+        // (pp/pk)^e as a quotient of powers, which keeps its accuracy where pp is
+        // subnormal (next to a vacuum) and pp/pk would underflow.
+        let e = (g - 1.0) / (2.0 * g);
+        2.0 * k.c() / (g - 1.0) * (pp.powf(e) / pk.powf(e) - 1.0)
     }
 }
 
@@ -909,4 +912,92 @@ fn near_vacuum_against_a_stiff_gas_in_tension() {
     let expected = l.s.rho * (pi_l / l.pi()).powf(1.0 / l.gamma);
     assert!((rho_l - expected).abs() <= 1e-13 * expected);
     check_solution(&l, &r, &rp).unwrap();
+}
+
+/// A case found by the random test: two rarefactions pull an ideal gas with gamma 1.053
+/// to within 0.5 m/s (of a velocity jump of 2028 m/s) of its vacuum, against a stiffened
+/// gas (p_inf 2546 Pa) that still has p + p_inf = 2546 Pa at p = 0. Near q = p + 0 Pa the
+/// pressure function grows like q^0.025, and its root is at p* = 1e-125 Pa: 440 halvings
+/// below the bracket's upper end 1.45e7 Pa, where every Newton step from above overshoots
+/// below zero. The iteration used to stop after 400 steps; its geometric bisection needs
+/// about a dozen.
+#[test]
+fn double_rarefaction_to_within_half_a_metre_per_second_of_vacuum() {
+    let l = Side {
+        s: st(346.26607450989434, 65.81964367025282, 224336.26838950318),
+        gamma: 1.0533303670283187,
+        p_inf: 0.0,
+    };
+    let r = Side {
+        s: st(24.363980223946488, 2093.4830209043066, 14543341.786536353),
+        gamma: 3.7240677443544588,
+        p_inf: 2545.7057169617997,
+    };
+    // The vacuum condition: f(p_min = 0) = f_L(0) + f_R(0) + u_R - u_L < 0, where
+    // f_L(0) = -2 c_L/(gamma_L - 1) is the left escape speed but f_R(0) is not the right one.
+    let f0 = toro_pressure_function(&l, &r, 0.0);
+    assert!(f0 < -0.5 && f0 > -0.51, "f(0) = {f0}");
+    assert!(toro_f(&r, 0.0) > -2.0 * r.c() / (r.gamma - 1.0) + 40.0);
+    let rp = solve(l, r).unwrap();
+    let p = rp.star_pressure();
+    assert!(p > 1e-127 && p < 1e-123, "p* = {p:e}");
+    assert!(rp.iterations() <= 60, "{} iterations", rp.iterations());
+    assert!(matches!(rp.left_wave(), Wave::Rarefaction { .. }));
+    assert!(matches!(rp.right_wave(), Wave::Rarefaction { .. }));
+    check_solution(&l, &r, &rp).unwrap();
+    // The independent pressure function changes sign at adjacent-ish doubles around p*.
+    assert!(toro_pressure_function(&l, &r, 0.99 * p) < 0.0);
+    assert!(toro_pressure_function(&l, &r, 1.01 * p) > 0.0);
+}
+
+/// Closer still to the vacuum condition the root falls below the smallest positive double
+/// (5e-324 Pa): with gamma 1.05 the pressure function rises by 1.6e-8 of the escape speed
+/// between p = 0 and p = 5e-324 Pa. That star state is not representable: an error, not a
+/// wrong solution; a jump a little further from the limit solves exactly.
+#[test]
+fn a_star_state_closer_to_vacuum_than_f64_resolves_is_an_error() {
+    let gas = |u: f64| Side {
+        s: st(1.0, u, 1e5),
+        gamma: 1.05,
+        p_inf: 0.0,
+    };
+    let escape = 2.0 * gas(0.0).c() / 0.05;
+    let tiny = f64::from_bits(1);
+    // `below`: the velocity jump is (2 - below) escape speeds, and the root
+    // p* = 1e5 (below/2)^42 Pa: unrepresentable, subnormal (1e-315), normal.
+    for (below, representable) in [(1e-9, false), (4.8e-8, true), (1e-7, true), (1e-3, true)] {
+        let (l, r) = (gas(0.0), gas((2.0 - below) * escape));
+        let f0 = toro_pressure_function(&l, &r, 0.0);
+        assert!(f0 < 0.0, "f(0) = {f0}");
+        assert_eq!(toro_pressure_function(&l, &r, tiny) < 0.0, representable);
+        match solve(l, r) {
+            Ok(rp) => {
+                assert!(representable, "{rp:?}");
+                let p = rp.star_pressure();
+                assert!(p >= tiny);
+                // The independent pressure function changes sign at p*, to rounding.
+                let vs = velocity_scale(&l, &r);
+                let f = |p: f64| toro_pressure_function(&l, &r, p);
+                assert!(
+                    f(p).abs() <= 64.0 * EPS * vs
+                        || (f(p.next_down()) < 0.0 && f(p.next_up()) > 0.0),
+                    "f(p* = {p:e}) = {:e}",
+                    f(p)
+                );
+                if p.is_normal() {
+                    check_solution(&l, &r, &rp).unwrap();
+                } else {
+                    // (The relative tolerances of check_solution do not hold for a
+                    // subnormal p*, whose rounding is absolute, 2^-1075 Pa.)
+                    assert!(p > 1e-316 && p < 1e-314, "p* = {p:e}");
+                }
+            }
+            Err(Error::NonPhysicalState(e)) => {
+                assert!(!representable);
+                assert_eq!(e.variable, "u_R - u_L");
+                assert!(e.to_string().contains("f64 resolves"), "{e}");
+            }
+            Err(other) => panic!("unexpected error {other}"),
+        }
+    }
 }

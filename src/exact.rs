@@ -192,7 +192,7 @@ impl Side {
             let k = (g - 1.0) / (g + 1.0);
             self.state.rho * (ratio + k) / (k * ratio + 1.0)
         } else {
-            self.state.rho * ratio_pow(pi_star, self.pi, 1.0 / g)
+            self.state.rho * ratio_pow_frac(pi_star, self.pi, 1.0, g)
         }
     }
 }
@@ -585,18 +585,21 @@ fn fan_state(s: &Side, w: f64, u: f64, star: GasState, pi_star: f64) -> GasState
     if w <= w_tail {
         return star;
     }
-    let pi = s.pi * w.powf(2.0 * g / (g - 1.0));
+    // rho/rho_K = w^(2/(gamma-1)), and p + p_inf from it on the isentrope with the exact
+    // gamma: two separately rounded exponents 2/(gamma-1) and 2 gamma/(gamma-1) would put
+    // the state off the isentrope by |ln(rho/rho_K)| ulps (150 at 1e-66).
+    let r = ratio_pow_frac(w, 1.0, 2.0, g - 1.0);
     GasState {
-        rho: s.state.rho * w.powf(2.0 / (g - 1.0)),
+        rho: s.state.rho * r,
         u,
-        p: pi - s.p_inf,
+        p: s.pi * r.powf(g) - s.p_inf,
     }
 }
 
 /// `(pi/pi_k)^e` for `pi >= 0`, `pi_k > 0`, accurate also where the ratio is not a normal
 /// number: next to a vacuum `pi` may be subnormal, and `pi/pi_k` then loses its relative
-/// accuracy or underflows to zero, whereas `pi^e/pi_k^e` (`|e| <= 1` here, so neither
-/// power overflows) keeps it.
+/// accuracy or underflows to zero, whereas `pi^e/pi_k^e` keeps it (neither power
+/// overflows for the exponents used here: `|e| <= 1`, or `e > 0` with `pi <= pi_k = 1`).
 fn ratio_pow(pi: f64, pi_k: f64, e: f64) -> f64 {
     let ratio = pi / pi_k;
     if ratio.is_normal() || pi == 0.0 {
@@ -604,6 +607,30 @@ fn ratio_pow(pi: f64, pi_k: f64, e: f64) -> f64 {
     } else {
         pi.powf(e) / pi_k.powf(e)
     }
+}
+
+/// `(pi/pi_k)^(num/den)` (`0 <= pi <= pi_k`, `num` and `den` exact) with the rounding of
+/// the exponent corrected.
+///
+/// `powf` with the rounded exponent `e = fl(num/den)` is off by the factor
+/// `(pi/pi_k)^(num/den - e)`, that is by `|ln(pi/pi_k)|` times the exponent's relative
+/// rounding: up to several hundred ulps for the ratios next to a vacuum (`1e-131` in a
+/// case the random test found). The rounding error is exact, `num - e den` (one FMA), and
+/// the factor is `1 + (num - e den)/den ln(pi/pi_k)` to second order in `EPSILON`.
+fn ratio_pow_frac(pi: f64, pi_k: f64, num: f64, den: f64) -> f64 {
+    let e = num / den;
+    let value = ratio_pow(pi, pi_k, e);
+    let err = (-e).mul_add(den, num);
+    if value == 0.0 || err == 0.0 {
+        return value;
+    }
+    let ratio = pi / pi_k;
+    let ln_ratio = if ratio.is_normal() {
+        ratio.ln()
+    } else {
+        pi.ln() - pi_k.ln()
+    };
+    value * (1.0 + err / den * ln_ratio)
 }
 
 /// The error for a star state that f64 cannot hold: `p* + p_inf` or the star density on

@@ -17,7 +17,7 @@ use solidfluid::relax::{
 };
 use solidfluid::riemann::{Hllc, RiemannSolver};
 use solidfluid::scheme::{
-    Boundary, Grid, Grid2, Limiter, PlaneBoundaries, PlaneSettings, PlaneSimulation,
+    Boundary, Geometry, Grid, Grid2, Limiter, PlaneBoundaries, PlaneSettings, PlaneSimulation,
     Reconstruction, Splitting, TimeStepping,
 };
 use solidfluid::{Fluid, Solid, StiffenedGas, presets};
@@ -48,6 +48,7 @@ fn build<M: Model<f64>, R: RiemannSolver<f64, M>, X: Relaxation<f64, M>>(
         boundaries: PlaneBoundaries::all(boundary),
         splitting: Splitting::Alternating,
         threads: Some(threads),
+        geometry: Geometry::Planar,
     };
     PlaneSimulation::new(model, riemann, relax, grid, settings, states).unwrap()
 }

@@ -44,7 +44,7 @@ use solidfluid::relax::{
 use solidfluid::riemann::Hllc;
 use solidfluid::scene::Progress;
 use solidfluid::scheme::{
-    Boundary, Grid, Grid2, Limiter, PlaneBoundaries, PlaneSettings, PlaneSimulation,
+    Boundary, Geometry, Grid, Grid2, Limiter, PlaneBoundaries, PlaneSettings, PlaneSimulation,
     Reconstruction, Safety, Splitting, TimeStepping,
 };
 use solidfluid::{Error, Fluid, Result, Solid, presets};
@@ -187,6 +187,7 @@ fn simulation(
         boundaries: PlaneBoundaries::all(Boundary::Transmissive),
         splitting: Splitting::Alternating,
         threads,
+        geometry: Geometry::Planar,
     };
     PlaneSimulation::new(model, Hllc, relax, grid, settings, states)
 }

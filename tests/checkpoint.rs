@@ -15,7 +15,7 @@ use solidfluid::relax::{
 };
 use solidfluid::riemann::{Hllc, RiemannSolver};
 use solidfluid::scheme::{
-    Boundary, Grid, Grid2, Limiter, PlaneBoundaries, PlaneSettings, PlaneSimulation,
+    Boundary, Geometry, Grid, Grid2, Limiter, PlaneBoundaries, PlaneSettings, PlaneSimulation,
     Reconstruction, Settings, Simulation, Splitting, TimeStepping,
 };
 use solidfluid::{Error, Fluid, Solid, StiffenedGas, presets};
@@ -178,6 +178,7 @@ fn impact(
         boundaries: PlaneBoundaries::all(Boundary::Transmissive),
         splitting,
         threads: None,
+        geometry: Geometry::Planar,
     };
     PlaneSimulation::new(model, Hllc, wilkins_relax(), grid, settings, states).unwrap()
 }

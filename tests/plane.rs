@@ -12,7 +12,7 @@ use solidfluid::relax::{
 };
 use solidfluid::riemann::{Hllc, RiemannSolver};
 use solidfluid::scheme::{
-    Boundary, Grid, Grid2, Limiter, PlaneBoundaries, PlaneSettings, PlaneSimulation,
+    Boundary, Geometry, Grid, Grid2, Limiter, PlaneBoundaries, PlaneSettings, PlaneSimulation,
     Reconstruction, Settings, Simulation, Splitting, TimeStepping,
 };
 use solidfluid::{Fluid, Solid, presets};
@@ -50,6 +50,7 @@ where
         boundaries,
         splitting,
         threads,
+        geometry: Geometry::Planar,
     };
     PlaneSimulation::new(model, riemann, relax, grid, settings, states).unwrap()
 }

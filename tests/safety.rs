@@ -125,7 +125,9 @@ fn retries_rescue_steps_and_keep_the_last_good_state_when_they_cannot() {
 #[test]
 fn a_policy_that_never_acts_changes_nothing_in_2d() {
     use solidfluid::model::{Model, Wall};
-    use solidfluid::scheme::{Grid2, PlaneBoundaries, PlaneSettings, PlaneSimulation, Splitting};
+    use solidfluid::scheme::{
+        Geometry, Grid2, PlaneBoundaries, PlaneSettings, PlaneSimulation, Splitting,
+    };
     let model = water_air();
     let axis = Grid::new(-1.0, 1.0, 32).unwrap();
     let grid = Grid2::new(axis, axis);
@@ -148,6 +150,7 @@ fn a_policy_that_never_acts_changes_nothing_in_2d() {
         boundaries: PlaneBoundaries::all(Boundary::Wall(Wall::Slip)),
         splitting: Splitting::Alternating,
         threads: None,
+        geometry: Geometry::Planar,
     };
     let build = || {
         PlaneSimulation::new(

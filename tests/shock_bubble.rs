@@ -34,7 +34,7 @@ use solidfluid::model::{Model, TwoFluid, Wall};
 use solidfluid::relax::PressureRelaxation;
 use solidfluid::riemann::Hllc;
 use solidfluid::scheme::{
-    Boundary, Grid, Grid2, Limiter, PlaneBoundaries, PlaneSettings, PlaneSimulation,
+    Boundary, Geometry, Grid, Grid2, Limiter, PlaneBoundaries, PlaneSettings, PlaneSimulation,
     Reconstruction, Splitting, TimeStepping,
 };
 
@@ -109,6 +109,7 @@ fn run() -> Tracks {
         },
         splitting: Splitting::Alternating,
         threads: None,
+        geometry: Geometry::Planar,
     };
     let mut sim = PlaneSimulation::new(
         model,

@@ -176,4 +176,12 @@ impl<T: Real, E: HydroEos<T>> Model<T> for Euler<E> {
     fn swap_axes(&self, s: &Self::State) -> Self::State {
         super::swap_components(*s, &[(1, 2)])
     }
+
+    /// `(-flux_rho, -rho u^2, -flux_rho_v, -flux_rho_E)`: the pressure's `-sigma_rr` and
+    /// `sigma_thth` cancel in the radial momentum.
+    #[inline]
+    fn axisymmetric_source(&self, l: &Self::Local, flux: &Self::State) -> Self::State {
+        let (rho, u) = (l.prim[0], l.prim[1]);
+        Vector4::new(-flux[0], -(rho * u * u), -flux[2], -flux[3])
+    }
 }

@@ -236,6 +236,22 @@ pub trait Model<T: Real>: Clone + Debug + Send + Sync + 'static {
     /// and exact (it only moves numbers), which is what lets the 2D driver run its
     /// `y`-sweeps with the 1D scheme of the `x` direction.
     fn swap_axes(&self, state: &Self::State) -> Self::State;
+
+    /// `r S_geo`: the geometric source of the axisymmetric form times the radius (model
+    /// spec §7.5, `docs/axisymmetric.md` (G1)–(G8)), for a state held in the frame of a
+    /// radial sweep: the normal velocity `u` is the radial one, the tangential `v` the
+    /// axial one, `sigma_11 = sigma_rr`, `sigma_12 = sigma_xr`.
+    ///
+    /// `flux` is the radial flux through the cell (the mean of its two face fluxes). The
+    /// components whose source is minus the radial flux over `r` (the masses, the axial
+    /// momentum and the total energy, (G1), (G2), (G4)) take `-flux`, which makes the
+    /// driver's update the `r`-weighted finite-volume scheme. The others take the cell
+    /// values of `local`: the radial momentum `-(rho u^2 + sigma_thth - sigma_rr)` (G3),
+    /// with `sigma_thth - sigma_rr = alpha_s (S_33 - S_11)`, exactly 0 without a
+    /// deviator; the hoop cobasis `-C3 u` (G6); the phase energies
+    /// `-alpha_k (rho_k e_k - sigma_thth,k) u` (G7); nothing for the volume fraction and
+    /// the in-plane cobasis.
+    fn axisymmetric_source(&self, local: &Self::Local, flux: &Self::State) -> Self::State;
 }
 
 /// Exchanges components `a` and `b` of a state, for [`Model::swap_axes`].

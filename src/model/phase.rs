@@ -113,3 +113,16 @@ pub(crate) fn two_phase_with_tangential_velocity<T: Real, S: Vector<T>>(s: &S, v
     out[3] = rho * v;
     out
 }
+
+/// The conserved components `0..5` of [`Model::axisymmetric_source`](super::Model::axisymmetric_source)
+/// in the two-phase layouts (masses, normal and tangential momentum, energy): `-flux`,
+/// except `-radial` in the normal (radial) momentum; the other components are zero.
+#[inline]
+pub(crate) fn two_phase_axisymmetric_source<T: Real, S: Vector<T>>(flux: &S, radial: T) -> S {
+    let mut s = S::zeros();
+    for k in [0, 1, 3, 4] {
+        s[k] = -flux[k];
+    }
+    s[2] = -radial;
+    s
+}

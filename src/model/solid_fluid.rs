@@ -2,7 +2,7 @@
 
 use super::phase::{
     check_finite, check_fraction, check_positive, fluid_jump, phase_pressure, star_energy,
-    two_phase_momenta, two_phase_with_tangential_velocity,
+    two_phase_axisymmetric_source, two_phase_momenta, two_phase_with_tangential_velocity,
 };
 use super::{GhostFluid, Mechanics, Model, Profile, Star, Wall};
 use crate::eos::{HydroEos, StiffenedGas};
@@ -435,5 +435,24 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> Model<T> for SolidFluid<T, E, S
     #[inline]
     fn swap_axes(&self, s: &Self::State) -> Self::State {
         super::swap_components(*s, &[(2, 3), (6, 9), (7, 8)])
+    }
+
+    /// Radial momentum `-(rho u^2 + alpha_s (S_33 - S_11))`, hoop cobasis `-C3 u`, phase
+    /// energies `-(alpha_s rho_s e_s + alpha_s (p_s - S_33)) u` and
+    /// `-(alpha_g rho_g e_g + alpha_g p_g) u`; `S_11` and `S_33` (hoop) are evaluated
+    /// again from the cobasis, once per cell and radial sweep.
+    fn axisymmetric_source(&self, l: &Self::Local, flux: &Self::State) -> Self::State {
+        let w = &l.prim;
+        let (a_s, rs, u, ps, pg) = (w[0], w[1], w[3], w[5], w[6]);
+        let dev = self
+            .solid
+            .shear()
+            .deviatoric_stress(rs, &finger_tensor(&Self::cobasis(w)));
+        let (s11, s33) = (dev[(0, 0)], dev[(2, 2)]);
+        let mut s = two_phase_axisymmetric_source(flux, l.rho * u * u + a_s * (s33 - s11));
+        s[10] = -(w[11] * u);
+        s[11] = -(l.state[11] + a_s * (ps - s33)) * u;
+        s[12] = -(l.state[12] + (T::one() - a_s) * pg) * u;
+        s
     }
 }

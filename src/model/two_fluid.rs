@@ -3,7 +3,7 @@
 
 use super::phase::{
     check_finite, check_fraction, check_positive, fluid_jump, phase_pressure, star_energy,
-    two_phase_momenta, two_phase_with_tangential_velocity,
+    two_phase_axisymmetric_source, two_phase_momenta, two_phase_with_tangential_velocity,
 };
 use super::{Mechanics, Model, Profile, Star, Wall};
 use crate::eos::HydroEos;
@@ -258,5 +258,16 @@ impl<T: Real, E: HydroEos<T>> Model<T> for TwoFluid<E> {
     #[inline]
     fn swap_axes(&self, s: &Self::State) -> Self::State {
         super::swap_components(*s, &[(2, 3)])
+    }
+
+    /// Conserved part as in [`SolidFluid`](super::SolidFluid) (no deviator: `-rho u^2` in
+    /// the radial momentum), no term for `alpha_1`, `-(alpha_k rho_k e_k + alpha_k p_k) u`
+    /// for the phase energies.
+    fn axisymmetric_source(&self, l: &Self::Local, flux: &Self::State) -> Self::State {
+        let (a1, u, p1, p2) = (l.prim[0], l.prim[3], l.prim[5], l.prim[6]);
+        let mut s = two_phase_axisymmetric_source(flux, l.rho * u * u);
+        s[6] = -(l.state[6] + a1 * p1) * u;
+        s[7] = -(l.state[7] + (T::one() - a1) * p2) * u;
+        s
     }
 }

@@ -12,8 +12,8 @@ use crate::geometry::Shape;
 use crate::model::{Euler, GhostFluid, Model, SolidFluid, TwoFluid, Wall};
 use crate::relax::{EquilibriumMethod, PlasticRelaxation, PlasticVariant};
 use crate::scheme::{
-    Boundary, Grid, Grid2, Limiter, PlaneBoundaries, PlaneSettings, Reconstruction, Safety,
-    Settings, Splitting,
+    Boundary, Geometry, Grid, Grid2, Limiter, PlaneBoundaries, PlaneSettings, Reconstruction,
+    Safety, Settings, Splitting,
 };
 use crate::shear::QuadraticShear;
 use crate::{Error, Fluid, Result, Solid};
@@ -690,6 +690,7 @@ impl Scene {
                         Some(SplittingKind::Averaged) => Splitting::Averaged,
                     },
                     threads: n.threads,
+                    geometry: Geometry::Planar,
                 },
             },
         };

@@ -90,6 +90,12 @@ impl<T: Real, M: Model<T>> LineSweep<T, M> {
         }
     }
 
+    /// The mean `(F_{i-1/2} + F_{i+1/2}) / 2` of the two face fluxes that the last sweep
+    /// used for cell `i` of the line (the axisymmetric sources take it).
+    pub(crate) fn mean_face_flux(&self, i: usize) -> M::State {
+        (self.faces[i].right.flux + self.faces[i + 1].left.flux) * T::lit(0.5)
+    }
+
     /// `locals` = left ghosts, interior, right ghosts.
     fn fill_ghosts(&mut self, model: &M, interior: &[M::Local], boundaries: [Boundary; 2]) {
         let n = interior.len();

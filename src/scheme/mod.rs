@@ -21,10 +21,12 @@
 //! first order too: a slope across the interface would carry the other material's
 //! tangential velocity into the cell's face states.
 
+mod axisymmetric;
 mod driver;
 mod line;
 mod plane;
 
+pub use axisymmetric::Geometry;
 pub use driver::{Settings, Simulation};
 pub use line::FaceFluxes;
 pub use plane::{Grid2, PlaneBoundaries, PlaneSettings, PlaneSimulation, Splitting};

@@ -5,6 +5,7 @@ use std::sync::Arc;
 
 use rayon::prelude::*;
 
+use super::axisymmetric::{self, Geometry};
 use super::line::{GHOSTS, LineSweep, Numerics, SweepStep, relax};
 use super::{
     Boundary, Grid, Reconstruction, Safety, TimeStepping, check_cfl, check_periodic_pair,
@@ -99,6 +100,9 @@ pub struct PlaneSettings<T> {
     /// Worker threads for the sweeps: `None` uses rayon's global pool (one thread per
     /// core unless `RAYON_NUM_THREADS` says otherwise). Results do not depend on it.
     pub threads: Option<usize>,
+    /// Plane strain, or axisymmetric with `x` the axis and `y` the radius (the radial
+    /// sweeps then add the geometric sources, see [`Geometry`]).
+    pub geometry: Geometry,
 }
 
 /// How the two directional sweeps make a time step.
@@ -167,6 +171,8 @@ pub struct PlaneSimulation<T: Real, M: Model<T>, R, X> {
     cfl: T,
     splitting: Splitting,
     pool: Option<Arc<rayon::ThreadPool>>,
+    /// Cell-centre radii of an axisymmetric run, `None` for a planar one.
+    radii: Option<Vec<T>>,
     /// Stored states, row-major, `x` fastest.
     states: Vec<M::State>,
     time: T,
@@ -190,9 +196,10 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
     ///
     /// # Errors
     /// [`Error::InvalidParameter`] for a CFL outside `(0, 1]`, fewer than 2 cells in a
-    /// direction, a periodic boundary on one side only, a wrong number of states, or
-    /// `threads == Some(0)`; [`Error::NonPhysicalState`] naming the first invalid
-    /// initial cell.
+    /// direction, a periodic boundary on one side only, a wrong number of states,
+    /// `threads == Some(0)`, or in the axisymmetric geometry a radius `r_min < 0`, a
+    /// periodic radial boundary or an axis (`r_min = 0`) that is not a wall;
+    /// [`Error::NonPhysicalState`] naming the first invalid initial cell.
     pub fn new(
         model: M,
         riemann: R,
@@ -211,6 +218,7 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
         let b = settings.boundaries;
         check_periodic_pair("boundary_x", b.x)?;
         check_periodic_pair("boundary_y", b.y)?;
+        let radii = axisymmetric::radii(settings.geometry, &grid, &b)?;
         if states.len() != grid.len() {
             return Err(Error::invalid_parameter(
                 "states",
@@ -240,6 +248,7 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
             cfl,
             splitting: settings.splitting,
             pool,
+            radii,
             states,
             time: T::zero(),
             steps: 0,
@@ -263,6 +272,14 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
     /// The grid.
     pub fn grid(&self) -> &Grid2<T> {
         &self.grid
+    }
+
+    /// The geometry (planar or axisymmetric).
+    pub fn geometry(&self) -> Geometry {
+        match self.radii {
+            None => Geometry::Planar,
+            Some(_) => Geometry::Axisymmetric,
+        }
     }
 
     /// Sets what the driver does when a step fails ([`Safety`]; default: nothing).
@@ -304,14 +321,28 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
         })
     }
 
-    /// Sum over the cells of the stored state times `dx dy`: the domain totals (per unit
-    /// length in `z`) of the conserved components and the integrals of the others. The
-    /// sum runs in cell order, so it does not depend on the number of threads.
+    /// Sum over the cells of the stored state times the cell's volume: the domain totals
+    /// of the conserved components and the integrals of the others. Planar: the volume is
+    /// `dx dy` (totals per unit length in `z`); axisymmetric: `2 pi r_j dx dr` (the whole
+    /// body of revolution). The sum runs in cell order, so it does not depend on the
+    /// number of threads.
     pub fn totals(&self) -> M::State {
-        self.states
-            .iter()
-            .fold(M::State::zeros(), |acc, s| acc + *s)
-            * self.grid.cell_area()
+        match &self.radii {
+            None => {
+                self.states
+                    .iter()
+                    .fold(M::State::zeros(), |acc, s| acc + *s)
+                    * self.grid.cell_area()
+            }
+            Some(radii) => {
+                let nx = self.grid.x.cells();
+                self.states
+                    .iter()
+                    .enumerate()
+                    .fold(M::State::zeros(), |acc, (c, s)| acc + *s * radii[c / nx])
+                    * (T::lit(2.0 * std::f64::consts::PI) * self.grid.cell_area())
+            }
+        }
     }
 
     /// Saves the states, time and step count to a checkpoint at `path`, with the text
@@ -638,13 +669,26 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
             ratio: dt / dx,
             relax_dt: None,
         };
+        // The geometric sources follow the radial sweeps of an axisymmetric run.
+        let radii = match axis {
+            Axis::X => None,
+            Axis::Y => self.radii.as_deref(),
+        };
         let failure = out
             .par_chunks_mut(len)
             .zip(input.par_chunks(len).zip(locals.par_chunks(len)))
             .enumerate()
             .map_init(LineSweep::default, |line, (k, (o, (s, l)))| {
                 line.sweep(&num, s, l, boundaries, step)
-                    .map(|()| o.copy_from_slice(&line.next))
+                    .map(|()| {
+                        if let Some(r) = radii {
+                            let mut next = std::mem::take(&mut line.next);
+                            let flux = |j| line.mean_face_flux(j);
+                            axisymmetric::add_sources(&self.model, &mut next, l, flux, r, dt);
+                            line.next = next;
+                        }
+                        o.copy_from_slice(&line.next)
+                    })
                     .map_err(|(c, e)| (k, c, e))
             })
             .filter_map(|r| r.err())

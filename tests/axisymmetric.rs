@@ -383,3 +383,257 @@ fn cylindrical_sod_converges_to_the_fine_radial_solution() {
         errors[1]
     );
 }
+
+// ---------------------------------------------------------------------------------------
+// (c) A radial elastic wave in copper against linear elasticity.
+
+/// Initial radial velocity pulse `A exp(-((r - r0)/w)^2)`, no stress perturbation.
+const PULSE: (f64, f64, f64) = (0.5, 8e-3, 1e-3);
+const WAVE_R: f64 = 20e-3;
+const WAVE_T: f64 = 1.5e-6;
+/// The copper is pre-compressed to 1 GPa so that the pulse's stresses (±0.2 GPa) stay
+/// compressive and the 1e-6 residual air stays a negligible compliance.
+const WAVE_P: f64 = 1e9;
+
+fn pulse(r: f64) -> f64 {
+    let (a, r0, w) = PULSE;
+    a * (-((r - r0) / w).powi(2)).exp()
+}
+
+/// Linear elasticity in plane-strain cylindrical symmetry, for the perturbation of a
+/// hydrostatically pre-stressed medium (density `rho`, Lamé `lambda`, `mu`):
+/// `rho v_t = d_r s_rr + (s_rr - s_tt)/r`, `s_rr,t = (lambda + 2 mu) d_r v + lambda v/r`,
+/// `s_tt,t = lambda d_r v + (lambda + 2 mu) v/r`. Staggered leapfrog on `m` intervals of
+/// `[0, 1.25 WAVE_R]` (velocities at the nodes `r_i = i h`, `v_0 = 0` on the axis; the
+/// stresses at `r_{i+1/2}`, so nothing is evaluated at `r = 0`), second order, CFL 0.5.
+/// Returns the node velocities at `WAVE_T` and `h`.
+fn elastic_reference(rho: f64, lambda: f64, mu: f64, m: usize) -> (Vec<f64>, f64) {
+    let h = 1.25 * WAVE_R / m as f64;
+    let ml = lambda + 2.0 * mu;
+    let steps = (WAVE_T / (0.5 * h / (ml / rho).sqrt())).ceil() as usize;
+    let dt = WAVE_T / steps as f64;
+    let mut v: Vec<f64> = (0..=m)
+        .map(|i| if i == 0 { 0.0 } else { pulse(i as f64 * h) })
+        .collect();
+    let (mut srr, mut stt) = (vec![0.0; m], vec![0.0; m]);
+    let stresses = |v: &[f64], srr: &mut [f64], stt: &mut [f64], dt: f64| {
+        for i in 0..m {
+            let (grad, hoop) = (
+                (v[i + 1] - v[i]) / h,
+                0.5 * (v[i + 1] + v[i]) / ((i as f64 + 0.5) * h),
+            );
+            srr[i] += dt * (ml * grad + lambda * hoop);
+            stt[i] += dt * (lambda * grad + ml * hoop);
+        }
+    };
+    // Stresses at t = dt/2, then alternate.
+    stresses(&v, &mut srr, &mut stt, 0.5 * dt);
+    for n in 0..steps {
+        for i in 1..m {
+            let r = i as f64 * h;
+            let diff = 0.5 * (srr[i] - stt[i] + srr[i - 1] - stt[i - 1]);
+            v[i] += dt / rho * ((srr[i] - srr[i - 1]) / h + diff / r);
+        }
+        if n + 1 < steps {
+            stresses(&v, &mut srr, &mut stt, dt);
+        }
+    }
+    (v, h)
+}
+
+/// Relative L1 error of the radial velocity of the 2D driver on `n` radial cells against
+/// the reference (interpolated linearly to the cell centres).
+fn wave_error(n: usize, reference: &(Vec<f64>, f64), geometry: Geometry) -> f64 {
+    let cu: Solid = presets::copper(490e6).unwrap();
+    let model = SolidFluid::new(cu.elastic(), presets::air());
+    let boundaries = PlaneBoundaries {
+        x: [Boundary::Periodic; 2],
+        y: [AXIS, Boundary::Transmissive],
+    };
+    let mut sim = simulation_2d(
+        model,
+        PressureRelaxation::default(),
+        grid(2, 2.0 * WAVE_R / n as f64, n, WAVE_R),
+        boundaries,
+        (Splitting::Alternating, geometry),
+        |_, r| sf_prim(&model, 1.0 - 1e-6, 8900.0, 1000.0, 0.0, pulse(r), WAVE_P),
+    )
+    .unwrap();
+    sim.run_until(WAVE_T).unwrap();
+    let (v, h) = reference;
+    let (mut num, mut den) = (0.0, 0.0);
+    for (j, s) in sim.states().iter().step_by(2).enumerate() {
+        let r = sim.grid().y.centre(j);
+        let (k, f) = ((r / h).floor() as usize, (r / h).fract());
+        let exact = v[k] * (1.0 - f) + v[k + 1] * f;
+        num += (s[3] / (s[0] + s[1]) - exact).abs();
+        den += exact.abs();
+    }
+    num / den
+}
+
+/// Measured: relative L1 errors of the radial velocity 0.140, 0.0787 and 0.0399 on 100,
+/// 200 and 400 radial cells (pulse width 5, 10, 20 cells; 0.0202 and 0.0105 on 800 and
+/// 1600), observed order 0.83, then 0.98: first order, from the minmod limiter at the
+/// pulse's extrema and the first-order cell terms of the sources. The reference on 10000
+/// intervals differs from itself on 5000 by 1.6e-5 (relative), far below. A 5 m/s pulse
+/// (strain 1e-3) stops converging at 1.7e-2: nonlinearity, hence 0.5 m/s. The bounds are
+/// the measured errors rounded up (0.15, 0.080, 0.041). The planar solver (no geometric
+/// sources: a plane wave) is 66% off.
+#[test]
+fn radial_elastic_wave_in_copper_follows_linear_elasticity() {
+    let cu: Solid = presets::copper(490e6).unwrap();
+    let e = cu.elastic_properties(8900.0, WAVE_P).unwrap();
+    let (k, mu) = (e.bulk_modulus, e.shear_modulus);
+    // The model's longitudinal speed is the linear-elastic sqrt((K + 4/3 mu)/rho).
+    let c_l = ((k + 4.0 / 3.0 * mu) / 8900.0).sqrt();
+    assert!((e.longitudinal_speed - c_l).abs() < 1e-9 * c_l);
+    let reference = elastic_reference(8900.0, k - 2.0 / 3.0 * mu, mu, 10000);
+    let half = elastic_reference(8900.0, k - 2.0 / 3.0 * mu, mu, 5000);
+    let ref_diff = (0..=5000)
+        .map(|i| (reference.0[2 * i] - half.0[i]).abs())
+        .sum::<f64>()
+        / half.0.iter().map(|x| x.abs()).sum::<f64>();
+    let errors: Vec<f64> = [100, 200, 400]
+        .iter()
+        .map(|&n| wave_error(n, &reference, Geometry::Axisymmetric))
+        .collect();
+    let planar = wave_error(200, &reference, Geometry::Planar);
+    println!(
+        "c_l = {c_l:.1} m/s; reference 5000 vs 10000: {ref_diff:.3e}; relative L1 errors at \
+         100, 200, 400 cells: {errors:?}; planar at 200: {planar:.3e}"
+    );
+    assert!(ref_diff < 2e-5, "reference not converged: {ref_diff:e}");
+    for (e, bound) in errors.iter().zip([0.15, 0.080, 0.041]) {
+        assert!(*e < bound, "relative L1 error {e} above {bound}");
+    }
+    for w in errors.windows(2) {
+        let order = (w[0] / w[1]).log2();
+        assert!(order > 0.8, "observed order {order}");
+    }
+    assert!(planar > 5.0 * errors[1], "planar {planar} vs {}", errors[1]);
+}
+
+// ---------------------------------------------------------------------------------------
+// (d) A reduced Taylor bar: conservation and the energy split.
+
+/// The paper's Taylor bar (spec §8.3) on 70 × 30 cells (0.5 mm; the paper's 700 × 300
+/// is ten times finer), in a closed box so that nothing leaves: the rigid wall at
+/// `x = 0` and slip walls on the other sides, the axis at `r = 0`. Sliding at solid–air
+/// faces with the `sigma*_12 = 0` switch only (it conserves momentum and energy exactly;
+/// the ghost fluid would not). Runs until the solid's mean axial velocity is below
+/// 5 m/s in magnitude (the paper's "at rest").
+///
+/// Truths: each phase's mass and the total energy in `2 pi sum r dx dr` are conserved to
+/// round-off (the face-flux form of the sources, docs/axisymmetric.md §6); the kinetic
+/// energy that disappears is found as internal energy of the phases (the phase energies
+/// are consistent with the total energy after the relaxations); the rod has stopped
+/// (its kinetic energy, ringing included, is below 2% of the initial one) at a time
+/// after one elastic transit `L / c_l` and before `2 L / U` (the rear end travels
+/// `L - L1 < L`; decelerating uniformly it would stop after `2 (L - L1) / U`); its final
+/// length is within 15% of the paper's 22 mm (a coarse grid; `docs/validation.md` gives
+/// the resolution study).
+///
+/// Measured: at rest at 68.1 us (849 steps); mass and energy changes 1e-14; kinetic
+/// energy 240.42 J -> 1.62 J, of which the solid's internal energy gained 205.99 J (86%)
+/// and the gas's 32.81 J (14%: air in the diffuse cells at the rod's surface and at the
+/// wall, heated by the stiff pressure relaxation; `docs/validation.md`); L1 = 24.20 mm.
+#[test]
+fn reduced_taylor_bar_stops_conserving_mass_and_energy() {
+    use solidfluid::geometry::{Shape, coverage};
+    use solidfluid::relax::ResidualSolidReset;
+    const U0: f64 = 227.0;
+    const EPS: f64 = 1e-4;
+    let (nx, ny) = (70, 30);
+    let cu: Solid = presets::copper(presets::COPPER_YIELD_TAYLOR_BAR).unwrap();
+    let model = SolidFluid::new(cu, presets::air())
+        .with_sliding(0.5, None)
+        .unwrap();
+    let g = grid(nx, 35e-3, ny, 15e-3);
+    let rod = Shape::rectangle([0.0, 32.4e-3], [0.0, 3.2e-3]).unwrap();
+    let h = [g.x.dx(), g.y.dx()];
+    let fraction = coverage(&rod, [0.0, 0.0], h, [nx, ny], 4).unwrap();
+    let relax = (
+        ResidualSolidReset { alpha_max: 0.01 },
+        (
+            PlasticRelaxation::new(PlasticVariant::Instantaneous).unwrap(),
+            PressureRelaxation::default(),
+        ),
+    );
+    let mut sim = axisymmetric(
+        model,
+        relax,
+        g,
+        PlaneBoundaries::all(AXIS),
+        Splitting::Alternating,
+        |x, r| {
+            let f = fraction[(x / h[0]) as usize + nx * (r / h[1]) as usize];
+            let a = f.clamp(EPS, 1.0 - EPS);
+            let u = -U0 * 8900.0 * f / (8900.0 * a + 1.0 * (1.0 - a));
+            sf_prim(&model, a, 8900.0, 1.0, u, 0.0, 1e5)
+        },
+    )
+    .unwrap();
+    // Over the body of revolution: the kinetic energy, the solid's kinetic energy and
+    // mass, and its mean axial velocity.
+    let kinetic = |sim: &PlaneSimulation<f64, SolidFluid, Hllc, _>| {
+        let vol = 2.0 * std::f64::consts::PI * g.cell_area();
+        let (mut k, mut ks, mut ms, mut ps) = (0.0, 0.0, 0.0, 0.0);
+        for (c, s) in sim.states().iter().enumerate() {
+            let dv = vol * g.y.centre(c / nx);
+            let rho = s[0] + s[1];
+            let e = 0.5 * (s[2] * s[2] + s[3] * s[3]) / rho * dv;
+            k += e;
+            ks += e * s[0] / rho;
+            ms += s[0] * dv;
+            ps += s[2] * s[0] / rho * dv;
+        }
+        (k, ks, ps / ms)
+    };
+    let start = sim.totals();
+    let (k0, ks0, _) = kinetic(&sim);
+    while kinetic(&sim).2.abs() >= 5.0 {
+        assert!(sim.time() < 150e-6, "the rod has not stopped by 150 us");
+        sim.advance(150e-6).unwrap();
+    }
+    let end = sim.totals();
+    let (k1, ks1, u1) = kinetic(&sim);
+    let rel = |k: usize| (end[k] - start[k]).abs() / start[k].abs();
+    // Internal energy gained by each phase: the change of sum alpha_k rho_k e_k (each
+    // phase's mass is conserved, and its initial specific energy is uniform).
+    let (gain_s, gain_g) = (end[11] - start[11], end[12] - start[12]);
+    // Final length: where the mixture density on the axis row falls through 2000.
+    let rows = sim.profiles().unwrap();
+    let rho: Vec<f64> = (0..nx).map(|i| rows[i].0.rho).collect();
+    let i = rho.iter().rposition(|&r| r >= 2000.0).unwrap();
+    let length = g.x.centre(i) + (rho[i] - 2000.0) / (rho[i] - rho[i + 1]) * g.x.dx();
+    println!(
+        "at rest (mean u_s = {u1:.2} m/s) at t = {:.1} us after {} steps; relative mass \
+         changes {:.1e}, {:.1e}, energy {:.1e}; kinetic {k0:.2} -> {k1:.2} J (solid \
+         {ks0:.2} -> {ks1:.2}); internal energy gained: solid {gain_s:.2} J, gas \
+         {gain_g:.2} J; L1 = {:.2} mm",
+        sim.time() * 1e6,
+        sim.steps(),
+        rel(0),
+        rel(1),
+        rel(4),
+        length * 1e3
+    );
+    for k in [0, 1, 4] {
+        assert!(
+            rel(k) < 1e-12,
+            "{}: relative change {:e}",
+            SolidFluid::<f64>::STATE_NAMES[k],
+            rel(k)
+        );
+    }
+    let closure = (k0 - k1 - gain_s - gain_g).abs() / k0;
+    assert!(closure < 1e-9, "energy split does not close: {closure:e}");
+    assert!(
+        ks1 < 0.02 * ks0,
+        "solid kinetic energy {ks1} J of {ks0} J left"
+    );
+    let c_l = 4764.0;
+    assert!(sim.time() > 32.4e-3 / c_l && sim.time() < 2.0 * 32.4e-3 / U0);
+    assert!((length - 22e-3).abs() < 0.15 * 22e-3, "L1 = {length}");
+}

@@ -115,8 +115,9 @@ fn every_scene_parses() {
         ("slab_sliding", "solid_fluid"),
         ("explosion_2d", "euler"),
         ("plate_impact", "solid_fluid"),
+        ("taylor_bar", "solid_fluid"),
     ];
-    let plane = ["explosion_2d", "plate_impact"];
+    let plane = ["explosion_2d", "plate_impact", "taylor_bar"];
     for (name, _) in models {
         assert!(
             files.iter().any(|f| f.file_stem().unwrap() == name),

@@ -3,9 +3,9 @@
 use super::paint::{CellPaint, Content, PaintError, Pure, mix, paint};
 use super::run::PLANE_FIELDS;
 use super::spec::{
-    BoundaryKind, CellsSpec, EquilibriumKind, GhostFluidKind, LimiterKind, MaterialSpec,
-    PlasticityKind, ReconstructionKind, RegionSpec, RiemannKind, SceneFile, ShapeKind,
-    SplittingKind,
+    BoundaryKind, CellsSpec, EquilibriumKind, GeometryKind, GhostFluidKind, LimiterKind,
+    MaterialSpec, PlasticityKind, ReconstructionKind, RegionSpec, RiemannKind, SceneFile,
+    ShapeKind, SplittingKind,
 };
 use crate::eos::StiffenedGas;
 use crate::geometry::Shape;
@@ -259,6 +259,45 @@ impl Scene {
                 "periodic must be set on both sides (bottom and top)".into(),
             ));
         }
+
+        let geometry = match (d.geometry, d.y) {
+            (None, _) | (Some(GeometryKind::Planar), Some(_)) => Geometry::Planar,
+            (Some(_), None) => {
+                return Err(bad(
+                    "domain.geometry",
+                    "only for a 2D domain (with y; y = [r_min, r_max] when axisymmetric)".into(),
+                ));
+            }
+            (Some(GeometryKind::Axisymmetric), Some([r_min, _])) => {
+                if r_min < 0.0 {
+                    return Err(bad(
+                        "domain.y",
+                        format!(
+                            "r_min = {r_min} must be >= 0 with geometry = \"axisymmetric\" \
+                             (y is the radius)"
+                        ),
+                    ));
+                }
+                if bb == periodic {
+                    return Err(bad(
+                        "domain.boundary",
+                        "bottom and top (the radial sides) cannot be periodic with geometry = \
+                         \"axisymmetric\""
+                            .into(),
+                    ));
+                }
+                if r_min == 0.0 && !matches!(bb, BoundaryKind::Wall | BoundaryKind::NoSlipWall) {
+                    return Err(bad(
+                        "domain.boundary.bottom",
+                        format!(
+                            "{bb:?} at the axis r = 0: it must be a wall (\"wall\" is the \
+                             symmetry condition) with geometry = \"axisymmetric\""
+                        ),
+                    ));
+                }
+                Geometry::Axisymmetric
+            }
+        };
 
         let t = &file.time;
         if !(t.end.is_finite() && t.end > 0.0) {
@@ -690,7 +729,7 @@ impl Scene {
                         Some(SplittingKind::Averaged) => Splitting::Averaged,
                     },
                     threads: n.threads,
-                    geometry: Geometry::Planar,
+                    geometry,
                 },
             },
         };

@@ -36,6 +36,19 @@ pub struct DomainSpec {
     /// transmissive on every side.
     #[serde(default)]
     pub boundary: BoundarySpec,
+    /// `geometry = "planar" | "axisymmetric"` (2D only, default planar): plane strain,
+    /// or axisymmetric with `x` the axis and `y` the radius.
+    pub geometry: Option<GeometryKind>,
+}
+
+/// The geometry of a 2D domain by name.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum GeometryKind {
+    /// `"planar"`: plane strain in `(x, y)`.
+    Planar,
+    /// `"axisymmetric"`: `x` axial, `y` the radius `r >= 0`.
+    Axisymmetric,
 }
 
 /// `cells` as written: one count (1D) or a list of counts (2D when it is a pair; any

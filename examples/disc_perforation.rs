@@ -1,0 +1,291 @@
+//! The paper's perforation of a disc (Favrie & Gavrilyuk 2012, §6.4, Figs. 11–12; model
+//! spec §8.4), axisymmetric: a copper cylinder 0.1 m long and 0.1 m in diameter hits a
+//! copper disc 1.2 m in diameter and 0.1 m thick at 800 m/s, across a 1 mm gap, in air.
+//!
+//! ```text
+//! cargo run --release --example disc_perforation -- [--cells N] [--end T] [--threads K]
+//!     [--out DIR]
+//! ```
+//!
+//! Domain `x` (axial) in [0, 0.7] m, `r` in [0, 0.7] m on `N × N` cells (`--cells`, the
+//! paper's 700 by default: 1 mm cells; that run takes hours, use `--cells 70` to 175 for a
+//! look). Layout (spec §8.4; the paper gives no positions): projectile `x` in
+//! [0.10, 0.20] m, `r` < 0.05 m, `u = +800` m/s; disc `x` in [0.201, 0.301] m, `r` < 0.6 m.
+//! Copper with `sigma_Y = 600 MPa` (instantaneous plastic relaxation), air 1 kg/m3, 1e5 Pa,
+//! residual volume fractions 1e-4; MUSCL–Hancock (minmod), HLLC, CFL 0.8, alternating
+//! splitting, sliding with the swapped ghost fluid. The axis is the symmetry (slip-wall)
+//! boundary, the other sides are transmissive. Cut cells take the area fraction they are
+//! covered by, with the mass-weighted velocity.
+//!
+//! Writes `density_<t>ms.png` and `fields_<k>.vti` (series `fields.pvd`) at 0, 1.5 and
+//! 3 ms (those before `--end`, default 3 ms) into `--out` (default
+//! `runs/disc_perforation`), and reports at each time whether the disc is perforated: the
+//! connected solid region (`alpha_s >= 1/2`, 4-neighbours) that holds the disc's outer
+//! part (the cell at `x = 0.251` m, `r = 0.4` m) no longer reaches the axis region
+//! `r < 0.05` m (the projectile's radius), i.e. a hole separates the ring from the axis.
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use solidfluid::geometry::{Shape, coverage};
+use solidfluid::model::{GhostFluid, Model, SolidFluid, Wall};
+use solidfluid::output::{ImageGrid, PvdSeries, write_vti};
+use solidfluid::plot::{ColourScale, FieldMap, MapOptions, field_map_png};
+use solidfluid::relax::{
+    PlasticRelaxation, PlasticVariant, PressureRelaxation, ResidualSolidReset,
+};
+use solidfluid::riemann::Hllc;
+use solidfluid::scene::Progress;
+use solidfluid::scheme::{
+    Boundary, Geometry, Grid, Grid2, Limiter, PlaneBoundaries, PlaneSettings, PlaneSimulation,
+    Reconstruction, Splitting, TimeStepping,
+};
+use solidfluid::{Error, Fluid, Result, Solid, presets};
+
+const SIDE: f64 = 0.7;
+const EPS: f64 = 1e-4;
+const P0: f64 = 1e5;
+const RHO_CU: f64 = 8900.0;
+const RHO_AIR: f64 = 1.0;
+const SPEED: f64 = 800.0;
+const PROJECTILE_R: f64 = 0.05;
+const RING: (f64, f64) = (0.251, 0.4);
+const TIMES: [f64; 3] = [0.0, 1.5e-3, 3e-3];
+
+struct Options {
+    cells: usize,
+    end: f64,
+    out: PathBuf,
+    threads: Option<usize>,
+}
+
+fn options() -> Result<Options> {
+    let mut o = Options {
+        cells: 700,
+        end: 3e-3,
+        out: PathBuf::from("runs/disc_perforation"),
+        threads: None,
+    };
+    let mut args = std::env::args().skip(1);
+    while let Some(flag) = args.next() {
+        let mut value = || {
+            args.next()
+                .ok_or_else(|| Error::invalid_parameter(flag.clone(), "", "needs a value"))
+        };
+        match flag.as_str() {
+            "--cells" => {
+                let v = value()?;
+                o.cells =
+                    v.parse().ok().filter(|&n: &usize| n >= 14).ok_or_else(|| {
+                        Error::invalid_parameter("--cells", &v, "an integer >= 14")
+                    })?;
+            }
+            "--end" => {
+                let v = value()?;
+                o.end = v
+                    .parse()
+                    .ok()
+                    .filter(|&t: &f64| t > 0.0 && t.is_finite())
+                    .ok_or_else(|| Error::invalid_parameter("--end", &v, "a time > 0 (s)"))?;
+            }
+            "--out" => o.out = PathBuf::from(value()?),
+            "--threads" => {
+                let v = value()?;
+                o.threads =
+                    Some(v.parse().ok().filter(|&n: &usize| n >= 1).ok_or_else(|| {
+                        Error::invalid_parameter("--threads", &v, "an integer >= 1")
+                    })?);
+            }
+            other => {
+                return Err(Error::invalid_parameter(
+                    "argument",
+                    other,
+                    "expected --cells N, --end T, --out DIR or --threads K",
+                ));
+            }
+        }
+    }
+    Ok(o)
+}
+
+type Relax = (
+    ResidualSolidReset<f64>,
+    (PlasticRelaxation<f64>, PressureRelaxation),
+);
+type Sim = PlaneSimulation<f64, SolidFluid, Hllc, Relax>;
+
+fn simulation(o: &Options) -> Result<Sim> {
+    let cu: Solid = presets::copper(presets::COPPER_YIELD_IMPACT)?;
+    let air: Fluid = presets::air();
+    let model = SolidFluid::new(cu, air).with_sliding(0.5, Some(GhostFluid::Swapped))?;
+    let n = o.cells;
+    let axis = Grid::new(0.0, SIDE, n)?;
+    let grid = Grid2::new(axis, axis);
+    let h = [axis.dx(), axis.dx()];
+    let projectile = Shape::rectangle([0.10, 0.20], [0.0, PROJECTILE_R])?;
+    let disc = Shape::rectangle([0.201, 0.301], [0.0, 0.6])?;
+    let fp = coverage(&projectile, [0.0, 0.0], h, [n, n], 4)?;
+    let fd = coverage(&disc, [0.0, 0.0], h, [n, n], 4)?;
+    let states = fp
+        .iter()
+        .zip(&fd)
+        .map(|(&a, &b)| {
+            let solid = (a + b).clamp(EPS, 1.0 - EPS);
+            let u = SPEED * RHO_CU * a / (RHO_CU * solid + RHO_AIR * (1.0 - solid));
+            let w = nalgebra::SVector::from([
+                solid, RHO_CU, RHO_AIR, u, 0.0, P0, P0, 1.0, 0.0, 0.0, 1.0, 1.0,
+            ]);
+            Ok(model.state(&model.local(&w)?))
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let relax = (
+        ResidualSolidReset { alpha_max: 0.01 },
+        (
+            PlasticRelaxation::new(PlasticVariant::Instantaneous)?,
+            PressureRelaxation::default(),
+        ),
+    );
+    let settings = PlaneSettings {
+        reconstruction: Reconstruction::Muscl(Limiter::Minmod),
+        cfl: 0.8,
+        boundaries: PlaneBoundaries {
+            x: [Boundary::Transmissive; 2],
+            y: [Boundary::Wall(Wall::Slip), Boundary::Transmissive],
+        },
+        splitting: Splitting::Alternating,
+        threads: o.threads,
+        geometry: Geometry::Axisymmetric,
+    };
+    PlaneSimulation::new(model, Hllc, relax, grid, settings, states)
+}
+
+/// Whether the solid region (`alpha_s >= 1/2`, 4-neighbours) holding the disc's outer
+/// part avoids every cell with `r < PROJECTILE_R`; `None` if that cell is no longer solid.
+fn perforated(sim: &Sim, alpha: &[f64]) -> Option<bool> {
+    let g = sim.grid();
+    let (nx, ny) = g.cells();
+    let cell = |x: f64, dx: f64| (x / dx) as usize;
+    let start = cell(RING.0, g.x.dx()) + nx * cell(RING.1, g.y.dx());
+    if alpha[start] < 0.5 {
+        return None;
+    }
+    let mut seen = vec![false; alpha.len()];
+    let mut stack = vec![start];
+    seen[start] = true;
+    while let Some(c) = stack.pop() {
+        let (i, j) = (c % nx, c / nx);
+        if g.y.centre(j) < PROJECTILE_R {
+            return Some(false);
+        }
+        let neighbours = [
+            (i > 0).then(|| c - 1),
+            (i + 1 < nx).then(|| c + 1),
+            (j > 0).then(|| c - nx),
+            (j + 1 < ny).then(|| c + nx),
+        ];
+        for d in neighbours.into_iter().flatten() {
+            if !seen[d] && alpha[d] >= 0.5 {
+                seen[d] = true;
+                stack.push(d);
+            }
+        }
+    }
+    Some(true)
+}
+
+fn write_output(sim: &Sim, out: &Path, k: usize, series: &mut PvdSeries) -> Result<()> {
+    let g = *sim.grid();
+    let (nx, ny) = g.cells();
+    let rows = sim.profiles()?;
+    let field = |f: &dyn Fn(usize) -> f64| -> Vec<f64> { (0..rows.len()).map(f).collect() };
+    let alpha = field(&|c| rows[c].0.alpha);
+    let rho = field(&|c| rows[c].0.rho);
+    let u = field(&|c| rows[c].0.u);
+    let v = field(&|c| rows[c].0.v);
+    let p = field(&|c| rows[c].0.p);
+    let grid = ImageGrid::new([0.0, 0.0], [g.x.dx(), g.y.dx()], [nx, ny])?;
+    let vti = out.join(format!("fields_{k}.vti"));
+    write_vti(
+        &vti,
+        &grid,
+        Some(sim.time()),
+        &[
+            ("alpha_s", &alpha),
+            ("rho", &rho),
+            ("u_axial", &u),
+            ("v_radial", &v),
+            ("p", &p),
+        ],
+    )?;
+    series.push(sim.time(), &vti)?;
+    series.write()?;
+    let t_ms = sim.time() * 1e3;
+    field_map_png(
+        &out.join(format!("density_{t_ms:.1}ms.png")),
+        &format!("Disc perforation, mixture density, t = {t_ms:.1} ms ({nx}×{ny} cells)"),
+        "rho (kg/m³)",
+        &FieldMap {
+            values: &rho,
+            cells: [nx, ny],
+            x: [0.0, SIDE],
+            y: [0.0, SIDE],
+        },
+        &MapOptions {
+            scale: ColourScale::Linear {
+                min: 0.0,
+                max: 10_000.0,
+            },
+            contours: &[],
+            axis_labels: ["x, axial (m)", "r (m)"],
+            size: (760, 640),
+        },
+    )?;
+    let verdict = match perforated(sim, &alpha) {
+        Some(true) => "perforated (the disc's ring is separated from the axis)",
+        Some(false) => "not perforated (the disc's ring still reaches the axis)",
+        None => "undecided (the probe cell of the ring is no longer solid)",
+    };
+    println!("t = {t_ms:4.2} ms: {verdict}");
+    Ok(())
+}
+
+fn main() -> Result<()> {
+    let o = options()?;
+    std::fs::create_dir_all(&o.out)?;
+    let mut sim = simulation(&o)?;
+    let n = o.cells;
+    println!(
+        "disc perforation: {n}×{n} cells ({:.1} mm), to {:.2} ms",
+        SIDE / n as f64 * 1e3,
+        o.end * 1e3
+    );
+    let mut series = PvdSeries::new(o.out.join("fields.pvd"));
+    let start = Instant::now();
+    let mut bar = Progress::new(true, o.end);
+    for (k, &t) in TIMES.iter().filter(|&&t| t <= o.end).enumerate() {
+        let mut run = Ok(());
+        while sim.time() < t && run.is_ok() {
+            run = sim.advance(t).map(|_| bar.update(sim.time(), sim.steps()));
+        }
+        if let Err(e) = run {
+            bar.abandon();
+            write_output(&sim, &o.out, k, &mut series)?;
+            eprintln!(
+                "breakdown: {e}; the last good state is in {}",
+                o.out.display()
+            );
+            return Err(e);
+        }
+        write_output(&sim, &o.out, k, &mut series)?;
+    }
+    bar.finish();
+    let wall_s = start.elapsed().as_secs_f64();
+    println!(
+        "summary: cells={} steps={} t={:e} wall_s={wall_s:.1} cell_updates_per_s={:.3e}",
+        n * n,
+        sim.steps(),
+        sim.time(),
+        (n * n * sim.steps()) as f64 / wall_s
+    );
+    Ok(())
+}

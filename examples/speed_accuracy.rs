@@ -54,7 +54,7 @@ use solidfluid::relax::{
 };
 use solidfluid::riemann::{Hll, Hllc, RiemannSolver};
 use solidfluid::scheme::{
-    Boundary, Grid, Grid2, Limiter, PlaneBoundaries, PlaneSettings, PlaneSimulation,
+    Boundary, Geometry, Grid, Grid2, Limiter, PlaneBoundaries, PlaneSettings, PlaneSimulation,
     Reconstruction, Settings, Simulation, Splitting, TimeStepping,
 };
 use solidfluid::shear::QuadraticShear;
@@ -478,6 +478,7 @@ fn run_explosion(k: &Knobs, steps: usize) -> Res<Outcome> {
         boundaries: PlaneBoundaries::all(Boundary::Wall(Wall::Slip)),
         splitting: Splitting::Alternating,
         threads: Some(k.threads),
+        geometry: Geometry::Planar,
     };
     let relax = PressureRelaxation::default();
     let mut sim = PlaneSimulation::new(model, Hllc, relax, grid, settings, states)?;

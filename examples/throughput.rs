@@ -27,7 +27,7 @@ use solidfluid::relax::{
 };
 use solidfluid::riemann::{Hllc, RiemannSolver};
 use solidfluid::scheme::{
-    Boundary, Grid, Grid2, Limiter, PlaneBoundaries, PlaneSettings, PlaneSimulation,
+    Boundary, Geometry, Grid, Grid2, Limiter, PlaneBoundaries, PlaneSettings, PlaneSimulation,
     Reconstruction, Settings, Simulation, Splitting, TimeStepping,
 };
 use solidfluid::{Error, Fluid, Result, Solid, StiffenedGas, presets};
@@ -234,6 +234,7 @@ fn plane(threads: usize) -> Result<PlaneSimulation<f64, SolidFluid, Hllc, SolidR
         boundaries: PlaneBoundaries::all(Boundary::Transmissive),
         splitting: Splitting::Alternating,
         threads: Some(threads),
+        geometry: Geometry::Planar,
     };
     PlaneSimulation::new(model, Hllc, solid_relax()?, grid, settings, states)
 }

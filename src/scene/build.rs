@@ -3,17 +3,17 @@
 use super::paint::{CellPaint, Content, PaintError, Pure, mix, paint};
 use super::run::PLANE_FIELDS;
 use super::spec::{
-    BoundaryKind, CellsSpec, EquilibriumKind, GhostFluidKind, LimiterKind, MaterialSpec,
-    PlasticityKind, ReconstructionKind, RegionSpec, RiemannKind, SceneFile, ShapeKind,
-    SplittingKind,
+    BoundaryKind, CellsSpec, EquilibriumKind, GeometryKind, GhostFluidKind, LimiterKind,
+    MaterialSpec, PlasticityKind, ReconstructionKind, RegionSpec, RiemannKind, SceneFile,
+    ShapeKind, SplittingKind,
 };
 use crate::eos::StiffenedGas;
 use crate::geometry::Shape;
 use crate::model::{Euler, GhostFluid, Model, SolidFluid, TwoFluid, Wall};
 use crate::relax::{EquilibriumMethod, PlasticRelaxation, PlasticVariant};
 use crate::scheme::{
-    Boundary, Grid, Grid2, Limiter, PlaneBoundaries, PlaneSettings, Reconstruction, Safety,
-    Settings, Splitting,
+    Boundary, Geometry, Grid, Grid2, Limiter, PlaneBoundaries, PlaneSettings, Reconstruction,
+    Safety, Settings, Splitting,
 };
 use crate::shear::QuadraticShear;
 use crate::{Error, Fluid, Result, Solid};
@@ -259,6 +259,45 @@ impl Scene {
                 "periodic must be set on both sides (bottom and top)".into(),
             ));
         }
+
+        let geometry = match (d.geometry, d.y) {
+            (None, _) | (Some(GeometryKind::Planar), Some(_)) => Geometry::Planar,
+            (Some(_), None) => {
+                return Err(bad(
+                    "domain.geometry",
+                    "only for a 2D domain (with y; y = [r_min, r_max] when axisymmetric)".into(),
+                ));
+            }
+            (Some(GeometryKind::Axisymmetric), Some([r_min, _])) => {
+                if r_min < 0.0 {
+                    return Err(bad(
+                        "domain.y",
+                        format!(
+                            "r_min = {r_min} must be >= 0 with geometry = \"axisymmetric\" \
+                             (y is the radius)"
+                        ),
+                    ));
+                }
+                if bb == periodic {
+                    return Err(bad(
+                        "domain.boundary",
+                        "bottom and top (the radial sides) cannot be periodic with geometry = \
+                         \"axisymmetric\""
+                            .into(),
+                    ));
+                }
+                if r_min == 0.0 && !matches!(bb, BoundaryKind::Wall | BoundaryKind::NoSlipWall) {
+                    return Err(bad(
+                        "domain.boundary.bottom",
+                        format!(
+                            "{bb:?} at the axis r = 0: it must be a wall (\"wall\" is the \
+                             symmetry condition) with geometry = \"axisymmetric\""
+                        ),
+                    ));
+                }
+                Geometry::Axisymmetric
+            }
+        };
 
         let t = &file.time;
         if !(t.end.is_finite() && t.end > 0.0) {
@@ -690,6 +729,7 @@ impl Scene {
                         Some(SplittingKind::Averaged) => Splitting::Averaged,
                     },
                     threads: n.threads,
+                    geometry,
                 },
             },
         };

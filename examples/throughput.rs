@@ -2,15 +2,17 @@
 //! (docs/performance.md), and the program the profiles in that document were taken of.
 //!
 //! ```text
-//! cargo run --release --example throughput -- water_air   # two-fluid tube, 4000 cells
-//! cargo run --release --example throughput -- wilkins     # full solid–fluid model, 2000 cells
-//! cargo run --release --example throughput -- plane [--threads N]  # copper impact, 140²
+//! cargo run --release --example throughput -- water_air   # two-fluid tube, 4000 cells, to 240 us
+//! cargo run --release --example throughput -- wilkins     # full solid–fluid model, 2000 cells, to 5 us
+//! cargo run --release --example throughput -- plane [--threads N]  # copper impact, 140², 100 steps
 //! ```
 //!
-//! Options: `--steps N` (default: 1000, 1000, 100), `--threads N` (2D only; default 1).
-//! Each scene first runs a tenth of its steps untimed so the waves are developed, then
-//! times the rest with [`std::time::Instant`] and prints
-//! `cells × steps / wall time`.
+//! Options: `--steps N` (a fixed number of steps instead: the default for `plane`, 100),
+//! `--threads N` (2D only; default 1). The 1D scenes run to their end time from the
+//! start (so the undisturbed share of the grid shrinks as in any run); the 2D scene runs
+//! 10 steps untimed first. The run alone is timed with [`std::time::Instant`], and the
+//! example prints `cells × steps / wall time` and a digest of the final states, so
+//! that a change meant to leave results alone can be checked bit for bit.
 //!
 //! - `water_air`: the water–air shock tube (water at 1 GPa, air at 1e5 Pa, residual
 //!   fractions 1e-6), [`TwoFluid`], MUSCL–Hancock with minmod, HLLC, stiff pressure
@@ -18,7 +20,8 @@
 //! - `wilkins`: Wilkins' flying plate (spec §8.1), [`SolidFluid`] with sliding, MUSCL,
 //!   HLLC, residual reset, instantaneous plastic relaxation and pressure relaxation.
 //! - `plane`: the copper projectile on a plate (spec §8.2 layout) on 140 × 140 cells,
-//!   the same numerics in 2D, timed from step 10.
+//!   the same numerics in 2D, timed from step 10 (early in the impact: most of the air
+//!   is still undisturbed; `examples/plate_impact.rs` reports the rate of a whole run).
 
 use nalgebra::SVector;
 use solidfluid::model::{GhostFluid, Model, SolidFluid, TwoFluid, Vector};
@@ -59,8 +62,8 @@ fn run() -> Result<()> {
     let steps = option("--steps")?;
     let threads = option("--threads")?.unwrap_or(1);
     match scene {
-        "water_air" => time_1d(water_air()?, steps.unwrap_or(1000), "water_air"),
-        "wilkins" => time_1d(wilkins()?, steps.unwrap_or(1000), "wilkins"),
+        "water_air" => time_1d(water_air()?, Stop::new(steps, 240e-6), "water_air"),
+        "wilkins" => time_1d(wilkins()?, Stop::new(steps, 5e-6), "wilkins"),
         "plane" => time_plane(plane(threads)?, steps.unwrap_or(100), threads),
         other => Err(Error::invalid_parameter(
             "scene",
@@ -70,21 +73,37 @@ fn run() -> Result<()> {
     }
 }
 
+/// Where a 1D run stops: after a number of steps, or at an end time (s).
+#[derive(Debug, Clone, Copy)]
+enum Stop {
+    Steps(usize),
+    Time(f64),
+}
+
+impl Stop {
+    fn new(steps: Option<usize>, end: f64) -> Self {
+        steps.map_or(Stop::Time(end), Stop::Steps)
+    }
+}
+
 fn time_1d<M: Model<f64>, R: RiemannSolver<f64, M>, X: Relaxation<f64, M>>(
     mut sim: Simulation<f64, M, R, X>,
-    steps: usize,
+    stop: Stop,
     name: &str,
 ) -> Result<()> {
     let cells = sim.states().len();
-    let warm = steps / 10;
-    for _ in 0..warm {
-        sim.step()?;
-    }
     let start = Instant::now();
-    for _ in warm..steps {
-        sim.step()?;
+    match stop {
+        Stop::Steps(n) => {
+            for _ in 0..n {
+                sim.step()?;
+            }
+        }
+        Stop::Time(end) => sim.run_until(end)?,
     }
-    report(name, cells, steps - warm, start.elapsed().as_secs_f64());
+    let seconds = start.elapsed().as_secs_f64();
+    println!("{name}: t = {:.3e} s", sim.time());
+    report(name, cells, sim.steps(), seconds);
     print_checksum::<M>(sim.states());
     Ok(())
 }

@@ -42,10 +42,11 @@ pub trait Real:
     /// The shear energy takes one per evaluation (`Gbar = G / (det G)^(1/3)`), several
     /// times per cell and step. The standard library's `cbrt` is, on this toolchain, the
     /// portable `libm` code with a software fused multiply–add (about 220 instructions);
-    /// this one is a bit-level first guess (about 3 % off) refined by three Halley steps
-    /// `y <- y (y^3 + 2x) / (2y^3 + x)` (cubic convergence: 3e-2, 1e-5, 1e-15) and a last
-    /// Newton correction, about 40 instructions. Zero, negative, subnormal and non-finite
-    /// inputs take the standard library's path.
+    /// this one is a bit-level first guess (about 3 % off) refined by two Halley steps
+    /// `y <- y (y^3 + 2x) / (2y^3 + x)` (cubic convergence: 3e-2, about 1e-5, then
+    /// round-off) and a last Newton correction that rounds it: about 30 instructions and
+    /// three dependent divisions. Zero, negative, subnormal and non-finite inputs take
+    /// the standard library's path.
     #[inline]
     fn cube_root(self) -> Self {
         let x = self.to_f64_lossy();
@@ -57,7 +58,7 @@ pub trait Real:
         let guess = f64::from_bits(x.to_bits() / 3 + 0x2a9f_7893_782d_a1ce);
         let two = Self::lit(2.0);
         let mut y = Self::lit(guess);
-        for _ in 0..3 {
+        for _ in 0..2 {
             let y3 = y * y * y;
             // The ratio first: `y (y^3 + 2x)` would leave the range near its ends.
             y *= (y3 + two * self) / (two * y3 + self);

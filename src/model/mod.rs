@@ -205,6 +205,18 @@ pub trait Model<T: Real>: Clone + Debug + Send + Sync + 'static {
     /// The non-conservative coefficients `(H, K)` of (50) (zero in the `U` components).
     fn nonconservative(&self, local: &Self::Local) -> (Self::State, Self::State);
 
+    /// [`Model::nonconservative`] of a stored state, with the error of
+    /// [`Model::local_of_state`]: the same bits as converting it first. Models override
+    /// it where the coefficients need less than the whole local state (the MUSCL–Hancock
+    /// step takes them at the mean of its two predicted states).
+    #[inline]
+    fn nonconservative_of_state(
+        &self,
+        state: &Self::State,
+    ) -> Result<(Self::State, Self::State), StateError> {
+        self.local_of_state(state).map(|l| self.nonconservative(&l))
+    }
+
     /// The full HLLC star state `V*_K` on the side of `local` (model spec §3.3–3.4).
     fn star_state(&self, local: &Self::Local, star: &Star<T>) -> Self::State;
 

@@ -117,6 +117,27 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> SolidFluid<T, E, S> {
         prim[11] * (prim[7] * prim[10] - prim[8] * prim[9])
     }
 
+    /// `H` and `K` of spec §1.5 from the primitive variables and the solid deviator
+    /// `S_11`, `S_12`: `H = -alpha_s` (volume fraction), `-B(beta)` and `-C3` (the `B`,
+    /// `C` components), `-alpha_s sigma_11,s` and `alpha_g p_g` (phase energies);
+    /// `K = B(beta)` (the `A` components), `-alpha_s sigma_12,s` (solid energy).
+    fn coefficients(w: &SVector<T, 12>, s11: T, s12: T) -> (SVector<T, 13>, SVector<T, 13>) {
+        let (a_s, ps, pg) = (w[0], w[5], w[6]);
+        let (b1, b2, c3) = (w[9], w[10], w[11]);
+        let mut h = SVector::zeros();
+        let mut k = SVector::zeros();
+        h[5] = -a_s;
+        h[7] = -b1;
+        h[9] = -b2;
+        h[10] = -c3;
+        h[11] = -a_s * (s11 - ps);
+        h[12] = (T::one() - a_s) * pg;
+        k[6] = b1;
+        k[8] = b2;
+        k[11] = -a_s * s12;
+        (h, k)
+    }
+
     /// The primitive variables of a stored state without the pressures (left 0), with
     /// the checks of [`Model::prim`] that come before them.
     fn unpressured_prim(s: &SVector<T, 13>) -> Result<SVector<T, 12>, StateError> {
@@ -162,24 +183,12 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> SolidFluid<T, E, S> {
         Ok(())
     }
 
-    /// The local state of checked primitive variables `w`, given the solid's specific
-    /// shear energy `ee` and deviator `dev` at them.
-    fn assemble(
-        &self,
-        w: &SVector<T, 12>,
-        ee: T,
-        dev: &PlaneDeviator<T>,
-    ) -> Result<SolidFluidLocal<T>, StateError> {
+    /// The local state of checked primitive variables `w` (admissible pressures
+    /// included), given the solid's specific shear energy `ee` and deviator `dev` at them.
+    fn assemble(&self, w: &SVector<T, 12>, ee: T, dev: &PlaneDeviator<T>) -> SolidFluidLocal<T> {
         let (a_s, rs, rg, u, v, ps, pg) = (w[0], w[1], w[2], w[3], w[4], w[5], w[6]);
         let (eos_s, eos_g) = (self.solid.eos(), self.fluid.eos());
-        let cs_sq = eos_s.try_sound_speed_sq(rs, ps).map_err(|mut e| {
-            e.variable = "p_s".into();
-            e
-        })?;
-        let cg_sq = eos_g.try_sound_speed_sq(rg, pg).map_err(|mut e| {
-            e.variable = "p_g".into();
-            e
-        })?;
+        let (cs_sq, cg_sq) = (eos_s.sound_speed_sq(rs, ps), eos_g.sound_speed_sq(rg, pg));
         let a_g = T::one() - a_s;
         let (ms, mg) = (a_s * rs, a_g * rg);
         let rho = ms + mg;
@@ -190,7 +199,7 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> SolidFluid<T, E, S> {
         let cls2 = cs_sq + T::lit(4.0 / 3.0) * mu / rs;
         let sound_speed = ((ms * cls2 + mg * cg_sq) / rho).sqrt();
         let (s11, s12) = (dev.s11, dev.s12);
-        Ok(SolidFluidLocal {
+        SolidFluidLocal {
             prim: *w,
             state: SVector::from([
                 ms,
@@ -215,7 +224,7 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> SolidFluid<T, E, S> {
             phase_energy: [es, eg],
             s11,
             s12,
-        })
+        }
     }
 }
 
@@ -281,11 +290,23 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> Model<T> for SolidFluid<T, E, S
 
     fn local(&self, w: &Self::Prim) -> Result<Self::Local, StateError> {
         Self::check_prim(w)?;
+        let name = |mut e: StateError, variable: &'static str| {
+            e.variable = variable.into();
+            e
+        };
+        self.solid
+            .eos()
+            .try_sound_speed_sq(w[1], w[5])
+            .map_err(|e| name(e, "p_s"))?;
+        self.fluid
+            .eos()
+            .try_sound_speed_sq(w[2], w[6])
+            .map_err(|e| name(e, "p_g"))?;
         let (ee, dev) = self
             .solid
             .shear()
             .plane_energy_and_stress(w[1], &Self::finger(w));
-        self.assemble(w, ee, &dev)
+        Ok(self.assemble(w, ee, &dev))
     }
 
     /// One evaluation of the shear energy and deviator serves both the solid pressure
@@ -297,8 +318,10 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> Model<T> for SolidFluid<T, E, S
             .shear()
             .plane_energy_and_stress(w[1], &Self::finger(&w));
         self.set_pressures(&mut w, s, ee)?;
-        Self::check_prim(&w)?;
-        self.assemble(&w, ee, &dev)
+        // What `local` checks besides is implied here: positive finite phase densities
+        // and admissible pressures by `set_pressures`, finite cobasis entries by the
+        // finite `det E`.
+        Ok(self.assemble(&w, ee, &dev))
     }
 
     #[inline]
@@ -333,25 +356,24 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> Model<T> for SolidFluid<T, E, S
         f
     }
 
-    /// `H` and `K` of spec §1.5: `H = -alpha_s` (volume fraction), `-B(beta)` and
-    /// `-C3` (the `B`, `C` components), `-alpha_s sigma_11,s` and `alpha_g p_g` (phase
-    /// energies); `K = B(beta)` (the `A` components), `-alpha_s sigma_12,s` (solid energy).
+    /// `H` and `K` of spec §1.5 (see `SolidFluid::coefficients`).
     fn nonconservative(&self, l: &Self::Local) -> (Self::State, Self::State) {
-        let w = &l.prim;
-        let (a_s, ps, pg) = (w[0], w[5], w[6]);
-        let (b1, b2, c3) = (w[9], w[10], w[11]);
-        let mut h = SVector::zeros();
-        let mut k = SVector::zeros();
-        h[5] = -a_s;
-        h[7] = -b1;
-        h[9] = -b2;
-        h[10] = -c3;
-        h[11] = -a_s * (l.s11 - ps);
-        h[12] = (T::one() - a_s) * pg;
-        k[6] = b1;
-        k[8] = b2;
-        k[11] = -a_s * l.s12;
-        (h, k)
+        Self::coefficients(&l.prim, l.s11, l.s12)
+    }
+
+    /// The coefficients need the pressures and the deviator, not the sound speeds or
+    /// the energies.
+    fn nonconservative_of_state(
+        &self,
+        s: &Self::State,
+    ) -> Result<(Self::State, Self::State), StateError> {
+        let mut w = Self::unpressured_prim(s)?;
+        let (ee, dev) = self
+            .solid
+            .shear()
+            .plane_energy_and_stress(w[1], &Self::finger(&w));
+        self.set_pressures(&mut w, s, ee)?;
+        Ok(Self::coefficients(&w, dev.s11, dev.s12))
     }
 
     fn star_state(&self, l: &Self::Local, star: &Star<T>) -> Self::State {

@@ -61,6 +61,32 @@ impl<T: Real> TwoFluidLocal<T> {
     }
 }
 
+impl<E> TwoFluid<E> {
+    /// The local state of checked primitive variables `w` with squared phase sound
+    /// speeds `c_sq`.
+    fn assemble<T: Real>(&self, w: &SVector<T, 7>, [c1_sq, c2_sq]: [T; 2]) -> TwoFluidLocal<T>
+    where
+        E: HydroEos<T>,
+    {
+        let (a1, r1, r2, u, v, p1, p2) = (w[0], w[1], w[2], w[3], w[4], w[5], w[6]);
+        let a2 = T::one() - a1;
+        let (m1, m2) = (a1 * r1, a2 * r2);
+        let rho = m1 + m2;
+        let e1 = self.eos[0].internal_energy(r1, p1);
+        let e2 = self.eos[1].internal_energy(r2, p2);
+        let energy = (m1 * e1 + m2 * e2) / rho + T::lit(0.5) * (u * u + v * v);
+        let sound_speed = ((m1 * c1_sq + m2 * c2_sq) / rho).sqrt();
+        TwoFluidLocal {
+            prim: *w,
+            state: SVector::from([m1, m2, rho * u, rho * v, rho * energy, a1, m1 * e1, m2 * e2]),
+            rho,
+            energy,
+            sound_speed,
+            phase_energy: [e1, e2],
+        }
+    }
+}
+
 impl<T: Real, E: HydroEos<T>> Model<T> for TwoFluid<E> {
     type State = SVector<T, 8>;
     type Prim = SVector<T, 7>;
@@ -101,29 +127,26 @@ impl<T: Real, E: HydroEos<T>> Model<T> for TwoFluid<E> {
         check_positive("rho2", r2)?;
         check_finite("u", u)?;
         check_finite("v", v)?;
-        let c1_sq = self.eos[0].try_sound_speed_sq(r1, p1).map_err(|mut e| {
-            e.variable = "p1".into();
+        let name = |mut e: StateError, variable: &'static str| {
+            e.variable = variable.into();
             e
-        })?;
-        let c2_sq = self.eos[1].try_sound_speed_sq(r2, p2).map_err(|mut e| {
-            e.variable = "p2".into();
-            e
-        })?;
-        let a2 = T::one() - a1;
-        let (m1, m2) = (a1 * r1, a2 * r2);
-        let rho = m1 + m2;
-        let e1 = self.eos[0].internal_energy(r1, p1);
-        let e2 = self.eos[1].internal_energy(r2, p2);
-        let energy = (m1 * e1 + m2 * e2) / rho + T::lit(0.5) * (u * u + v * v);
-        let sound_speed = ((m1 * c1_sq + m2 * c2_sq) / rho).sqrt();
-        Ok(TwoFluidLocal {
-            prim: *w,
-            state: SVector::from([m1, m2, rho * u, rho * v, rho * energy, a1, m1 * e1, m2 * e2]),
-            rho,
-            energy,
-            sound_speed,
-            phase_energy: [e1, e2],
-        })
+        };
+        let c1_sq = self.eos[0]
+            .try_sound_speed_sq(r1, p1)
+            .map_err(|e| name(e, "p1"))?;
+        let c2_sq = self.eos[1]
+            .try_sound_speed_sq(r2, p2)
+            .map_err(|e| name(e, "p2"))?;
+        Ok(self.assemble(w, [c1_sq, c2_sq]))
+    }
+
+    /// `prim` then the local state: every check of `local` is implied by `prim`'s
+    /// (positive finite phase densities and admissible pressures by the checked
+    /// pressures), so none is repeated.
+    fn local_of_state(&self, s: &Self::State) -> Result<Self::Local, StateError> {
+        let w = self.prim(s)?;
+        let c_sq = [0, 1].map(|k| self.eos[k].sound_speed_sq(w[1 + k], w[5 + k]));
+        Ok(self.assemble(&w, c_sq))
     }
 
     #[inline]
@@ -160,12 +183,15 @@ impl<T: Real, E: HydroEos<T>> Model<T> for TwoFluid<E> {
     }
 
     fn nonconservative(&self, l: &Self::Local) -> (Self::State, Self::State) {
-        let a1 = l.prim[0];
-        let mut h = SVector::zeros();
-        h[5] = -a1;
-        h[6] = a1 * l.prim[5];
-        h[7] = (T::one() - a1) * l.prim[6];
-        (h, SVector::zeros())
+        coefficients(&l.prim)
+    }
+
+    /// The coefficients need only the primitive variables.
+    fn nonconservative_of_state(
+        &self,
+        s: &Self::State,
+    ) -> Result<(Self::State, Self::State), StateError> {
+        self.prim(s).map(|w| coefficients(&w))
     }
 
     fn star_state(&self, l: &Self::Local, star: &Star<T>) -> Self::State {
@@ -270,4 +296,15 @@ impl<T: Real, E: HydroEos<T>> Model<T> for TwoFluid<E> {
         s[7] = -(l.state[7] + (T::one() - a1) * p2) * u;
         s
     }
+}
+
+/// `H` of [`TwoFluid`] from the primitive variables: `-alpha_1` for `alpha_1`,
+/// `alpha_k p_k` for the phase energies; `K = 0`.
+fn coefficients<T: Real>(w: &SVector<T, 7>) -> (SVector<T, 8>, SVector<T, 8>) {
+    let a1 = w[0];
+    let mut h = SVector::zeros();
+    h[5] = -a1;
+    h[6] = a1 * w[5];
+    h[7] = (T::one() - a1) * w[6];
+    (h, SVector::zeros())
 }

@@ -299,8 +299,8 @@ fn hancock<T: Real, M: Model<T>>(
     };
     *minus = lm;
     *plus = lp;
-    if let Ok(mean) = model.local_of_state(&((vm + vp) * half)) {
-        *coeffs = model.nonconservative(&mean);
+    if let Ok(hk) = model.nonconservative_of_state(&((vm + vp) * half)) {
+        *coeffs = hk;
     }
 }
 

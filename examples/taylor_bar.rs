@@ -37,6 +37,8 @@
 //!   The rounded, diffuse corner of the free end has `R < 3.2` mm and counts as
 //!   undeformed, as it is;
 //! - Taylor's yield strength `sigma_Y = rho U^2 (L - X) / (2 (L - L1) ln(L / X))`;
+//! - the first four radial rows at mid-length (`x = L1 / 2`): `alpha_s`, the mixture
+//!   density and the pressure, which show any spurious gas channel along the axis;
 //! - the wall time and the cell-updates per second.
 
 use std::path::{Path, PathBuf};
@@ -243,6 +245,28 @@ fn lengths(sim: &Sim, rho: &[f64]) -> (f64, f64) {
     (l1, l1 - x_b)
 }
 
+/// Prints `alpha_s`, the mixture density and the pressure of the radial rows `0..4` in
+/// the column at `x = l1 / 2`.
+fn print_axis_rows(sim: &Sim, l1: f64) -> Result<()> {
+    let g = sim.grid();
+    let nx = g.x.cells();
+    let i = ((0.5 * l1 / g.x.dx()) as usize).min(nx - 1);
+    let rows = sim.profiles()?;
+    for j in 0..4.min(g.y.cells()) {
+        let r = &rows[i + nx * j].0;
+        println!(
+            "  x = {:.2} mm, row {j} (r = {:.3} mm): alpha_s = {:.4}, rho = {:.0} kg/m3, \
+             p = {:.3e} Pa",
+            g.x.centre(i) * 1e3,
+            g.y.centre(j) * 1e3,
+            r.alpha,
+            r.rho,
+            r.p
+        );
+    }
+    Ok(())
+}
+
 fn write_output(sim: &Sim, out: &Path, k: usize, series: &mut PvdSeries) -> Result<()> {
     let g = *sim.grid();
     let (nx, ny) = g.cells();
@@ -384,6 +408,7 @@ fn main() -> Result<()> {
         2.0 * sim.grid().y.dx() * 1e6,
         sigma_y * 1e-6
     );
+    print_axis_rows(&sim, l1)?;
     println!(
         "summary: cells={} steps={} t={:e} wall_s={wall_s:.1} cell_updates_per_s={:.3e} \
          L1_mm={:.3} X_mm={:.3} sigma_Y_MPa={:.1}",

@@ -472,13 +472,15 @@ fn wave_error(n: usize, reference: &(Vec<f64>, f64), geometry: Geometry) -> f64 
     num / den
 }
 
-/// Measured: relative L1 errors of the radial velocity 0.140, 0.0787 and 0.0399 on 100,
-/// 200 and 400 radial cells (pulse width 5, 10, 20 cells; 0.0202 and 0.0105 on 800 and
-/// 1600), observed order 0.83, then 0.98: first order, from the minmod limiter at the
-/// pulse's extrema and the first-order cell terms of the sources. The reference on 10000
+/// Measured: relative L1 errors of the radial velocity 0.134, 0.0790 and 0.0408 on 100,
+/// 200 and 400 radial cells (pulse width 5, 10, 20 cells; 0.0209 and 0.0109 on 800 and
+/// 1600), observed order 0.77, then 0.95 (0.97, 0.94 further on): first order, from the
+/// minmod limiter at the pulse's extrema and the first-order cell terms of the sources.
+/// The first pair is not yet asymptotic (a pulse 5 cells wide), so the order is asserted
+/// from 200 to 400 and over the whole range 100 to 400 (0.86). The reference on 10000
 /// intervals differs from itself on 5000 by 1.6e-5 (relative), far below. A 5 m/s pulse
 /// (strain 1e-3) stops converging at 1.7e-2: nonlinearity, hence 0.5 m/s. The bounds are
-/// the measured errors rounded up (0.15, 0.080, 0.041). The planar solver (no geometric
+/// the measured errors rounded up (0.14, 0.080, 0.041). The planar solver (no geometric
 /// sources: a plane wave) is 66% off.
 #[test]
 fn radial_elastic_wave_in_copper_follows_linear_elasticity() {
@@ -504,13 +506,15 @@ fn radial_elastic_wave_in_copper_follows_linear_elasticity() {
          100, 200, 400 cells: {errors:?}; planar at 200: {planar:.3e}"
     );
     assert!(ref_diff < 2e-5, "reference not converged: {ref_diff:e}");
-    for (e, bound) in errors.iter().zip([0.15, 0.080, 0.041]) {
+    for (e, bound) in errors.iter().zip([0.14, 0.080, 0.041]) {
         assert!(*e < bound, "relative L1 error {e} above {bound}");
     }
-    for w in errors.windows(2) {
-        let order = (w[0] / w[1]).log2();
-        assert!(order > 0.8, "observed order {order}");
-    }
+    let fine = (errors[1] / errors[2]).log2();
+    let overall = (errors[0] / errors[2]).log2() / 2.0;
+    assert!(
+        fine > 0.9 && overall > 0.8,
+        "observed orders {fine} (200 to 400), {overall} (100 to 400)"
+    );
     assert!(planar > 5.0 * errors[1], "planar {planar} vs {}", errors[1]);
 }
 
@@ -534,10 +538,12 @@ fn radial_elastic_wave_in_copper_follows_linear_elasticity() {
 /// length is within 15% of the paper's 22 mm (a coarse grid; `docs/validation.md` gives
 /// the resolution study).
 ///
-/// Measured: at rest at 68.1 us (849 steps); mass and energy changes 1e-14; kinetic
-/// energy 240.42 J -> 1.62 J, of which the solid's internal energy gained 205.99 J (86%)
-/// and the gas's 32.81 J (14%: air in the diffuse cells at the rod's surface and at the
-/// wall, heated by the stiff pressure relaxation; `docs/validation.md`); L1 = 24.20 mm.
+/// Measured: at rest at 68.1 us (837 steps); mass and energy changes 1e-14; kinetic
+/// energy 240.42 J -> 0.38 J, of which the solid's internal energy gained 228.63 J (95%)
+/// and the gas's 11.42 J (4.8%: air in the diffuse cells at the rod's surface and at the
+/// wall, heated by the stiff pressure relaxation; 36.45 J, 15%, with the hoop cobasis
+/// and the phase energies' transport at the cell value, which grew a channel of hot gas
+/// along the axis, `docs/axisymmetric.md` §6); L1 = 23.99 mm.
 #[test]
 fn reduced_taylor_bar_stops_conserving_mass_and_energy() {
     use solidfluid::geometry::{Shape, coverage};

@@ -249,15 +249,17 @@ pub trait Model<T: Real>: Clone + Debug + Send + Sync + 'static {
     /// radial sweep: the normal velocity `u` is the radial one, the tangential `v` the
     /// axial one, `sigma_11 = sigma_rr`, `sigma_12 = sigma_xr`.
     ///
-    /// `flux` is the radial flux through the cell (the mean of its two face fluxes). The
-    /// components whose source is minus the radial flux over `r` (the masses, the axial
-    /// momentum and the total energy, (G1), (G2), (G4)) take `-flux`, which makes the
-    /// driver's update the `r`-weighted finite-volume scheme. The others take the cell
-    /// values of `local`: the radial momentum `-(rho u^2 + sigma_thth - sigma_rr)` (G3),
-    /// with `sigma_thth - sigma_rr = alpha_s (S_33 - S_11)`, exactly 0 without a
-    /// deviator; the hoop cobasis `-C3 u` (G6); the phase energies
-    /// `-alpha_k (rho_k e_k - sigma_thth,k) u` (G7); nothing for the volume fraction and
-    /// the in-plane cobasis.
+    /// `flux` is the radial flux through the cell (the mean of its two face fluxes). Every
+    /// geometric term that is the `f u / r` of a divergence `div(f v)` is minus a radial
+    /// flux over `r` and takes `-flux`, which makes the radial transport of that
+    /// component the `r`-weighted finite volume (`docs/axisymmetric.md` §6): the masses,
+    /// the axial momentum and the total energy, (G1), (G2), (G4); the hoop cobasis (G6),
+    /// `-flux_C3`; the transport part `-alpha_k rho_k e_k u` of the phase energies (G7).
+    /// The other terms take the cell values of `local`: the radial momentum
+    /// `-(rho u^2 + sigma_thth - sigma_rr)` (G3), with
+    /// `sigma_thth - sigma_rr = alpha_s (S_33 - S_11)`, exactly 0 without a deviator;
+    /// the hoop work `alpha_k sigma_thth,k u` of the phase energies; nothing for the
+    /// volume fraction and the in-plane cobasis.
     fn axisymmetric_source(&self, local: &Self::Local, flux: &Self::State) -> Self::State;
 }
 

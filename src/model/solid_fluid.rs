@@ -479,10 +479,11 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> Model<T> for SolidFluid<T, E, S
         super::swap_components(*s, &[(2, 3), (6, 9), (7, 8)])
     }
 
-    /// Radial momentum `-(rho u^2 + alpha_s (S_33 - S_11))`, hoop cobasis `-C3 u`, phase
-    /// energies `-(alpha_s rho_s e_s + alpha_s (p_s - S_33)) u` and
-    /// `-(alpha_g rho_g e_g + alpha_g p_g) u`; `S_11` and `S_33` (hoop) are evaluated
-    /// again from the cobasis, once per cell and radial sweep.
+    /// Radial momentum `-(rho u^2 + alpha_s (S_33 - S_11))`; hoop cobasis `-flux_C3` (the
+    /// mean face flux of `C3 u`); phase energies: the transport part from the mean face
+    /// flux, the hoop work from the cell, `-flux_11 - alpha_s (p_s - S_33) u` and
+    /// `-flux_12 - alpha_g p_g u`. `S_11` and `S_33` (hoop) are evaluated again from the
+    /// cobasis, once per cell and radial sweep.
     fn axisymmetric_source(&self, l: &Self::Local, flux: &Self::State) -> Self::State {
         let w = &l.prim;
         let (a_s, rs, u, ps, pg) = (w[0], w[1], w[3], w[5], w[6]);
@@ -492,9 +493,9 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> Model<T> for SolidFluid<T, E, S
             .plane_energy_and_stress(rs, &Self::finger(w));
         let (s11, s33) = (dev.s11, dev.s33);
         let mut s = two_phase_axisymmetric_source(flux, l.rho * u * u + a_s * (s33 - s11));
-        s[10] = -(w[11] * u);
-        s[11] = -(l.state[11] + a_s * (ps - s33)) * u;
-        s[12] = -(l.state[12] + (T::one() - a_s) * pg) * u;
+        s[10] = -flux[10];
+        s[11] = -flux[11] - a_s * (ps - s33) * u;
+        s[12] = -flux[12] - (T::one() - a_s) * pg * u;
         s
     }
 }

@@ -261,13 +261,14 @@ impl<T: Real, E: HydroEos<T>> Model<T> for TwoFluid<E> {
     }
 
     /// Conserved part as in [`SolidFluid`](super::SolidFluid) (no deviator: `-rho u^2` in
-    /// the radial momentum), no term for `alpha_1`, `-(alpha_k rho_k e_k + alpha_k p_k) u`
-    /// for the phase energies.
+    /// the radial momentum), no term for `alpha_1`; for the phase energies the transport
+    /// part from the mean face flux and the hoop work from the cell,
+    /// `-flux_k - alpha_k p_k u`.
     fn axisymmetric_source(&self, l: &Self::Local, flux: &Self::State) -> Self::State {
         let (a1, u, p1, p2) = (l.prim[0], l.prim[3], l.prim[5], l.prim[6]);
         let mut s = two_phase_axisymmetric_source(flux, l.rho * u * u);
-        s[6] = -(l.state[6] + a1 * p1) * u;
-        s[7] = -(l.state[7] + (T::one() - a1) * p2) * u;
+        s[6] = -flux[6] - a1 * p1 * u;
+        s[7] = -flux[7] - (T::one() - a1) * p2 * u;
         s
     }
 }

@@ -14,8 +14,11 @@
 //! `d_t(r U) + d_r(r F_r) = 0` with face areas `r_{j±1/2}`, since
 //! `(F_- - F_+)/dr - (F_- + F_+)/(2 r_j) = (r_{j-1/2} F_- - r_{j+1/2} F_+)/(r_j dr)`:
 //! they are conserved to round-off in `2 pi sum r_j dx dr U_j`
-//! ([`super::PlaneSimulation::totals`]). A uniform state at rest or in axial motion stays
-//! so bit for bit.
+//! ([`super::PlaneSimulation::totals`]). The hoop cobasis and the transport part of the
+//! phase energies take the mean face flux as well, so that their radial transport is the
+//! same `r`-weighted finite volume as the masses' (with cell values there, the specific
+//! energies and `det E` drift from the masses near the axis: `docs/axisymmetric.md` §6).
+//! A uniform state at rest or in axial motion stays so bit for bit.
 
 use super::{Boundary, Grid2, PlaneBoundaries};
 use crate::model::Model;

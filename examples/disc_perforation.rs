@@ -40,7 +40,11 @@ use solidfluid::scheme::{
     Boundary, Geometry, Grid, Grid2, Limiter, PlaneBoundaries, PlaneSettings, PlaneSimulation,
     Reconstruction, Splitting, TimeStepping,
 };
-use solidfluid::{Error, Fluid, Result, Solid, presets};
+use solidfluid::{Fluid, Result, Solid, presets};
+
+#[path = "common/args.rs"]
+mod args;
+use args::{Flags, unknown};
 
 const SIDE: f64 = 0.7;
 const EPS: f64 = 1e-4;
@@ -66,41 +70,17 @@ fn options() -> Result<Options> {
         out: PathBuf::from("runs/disc_perforation"),
         threads: None,
     };
-    let mut args = std::env::args().skip(1);
-    while let Some(flag) = args.next() {
-        let mut value = || {
-            args.next()
-                .ok_or_else(|| Error::invalid_parameter(flag.clone(), "", "needs a value"))
-        };
+    let mut flags = Flags::from_env();
+    while let Some(flag) = flags.next_flag() {
         match flag.as_str() {
-            "--cells" => {
-                let v = value()?;
-                o.cells =
-                    v.parse().ok().filter(|&n: &usize| n >= 14).ok_or_else(|| {
-                        Error::invalid_parameter("--cells", &v, "an integer >= 14")
-                    })?;
-            }
-            "--end" => {
-                let v = value()?;
-                o.end = v
-                    .parse()
-                    .ok()
-                    .filter(|&t: &f64| t > 0.0 && t.is_finite())
-                    .ok_or_else(|| Error::invalid_parameter("--end", &v, "a time > 0 (s)"))?;
-            }
-            "--out" => o.out = PathBuf::from(value()?),
-            "--threads" => {
-                let v = value()?;
-                o.threads =
-                    Some(v.parse().ok().filter(|&n: &usize| n >= 1).ok_or_else(|| {
-                        Error::invalid_parameter("--threads", &v, "an integer >= 1")
-                    })?);
-            }
+            "--cells" => o.cells = flags.cells(&flag, 14)?,
+            "--end" => o.end = flags.time(&flag)?,
+            "--out" => o.out = PathBuf::from(flags.value(&flag)?),
+            "--threads" => o.threads = Some(flags.cells(&flag, 1)?),
             other => {
-                return Err(Error::invalid_parameter(
-                    "argument",
+                return Err(unknown(
                     other,
-                    "expected --cells N, --end T, --out DIR or --threads K",
+                    "--cells N, --end T, --out DIR or --threads K",
                 ));
             }
         }

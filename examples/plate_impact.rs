@@ -47,7 +47,11 @@ use solidfluid::scheme::{
     Boundary, Geometry, Grid, Grid2, Limiter, PlaneBoundaries, PlaneSettings, PlaneSimulation,
     Reconstruction, Safety, Splitting, TimeStepping,
 };
-use solidfluid::{Error, Fluid, Result, Solid, presets};
+use solidfluid::{Fluid, Result, Solid, presets};
+
+#[path = "common/args.rs"]
+mod args;
+use args::{Flags, unknown};
 
 const SIDE: f64 = 0.7;
 const EPS: f64 = 1e-4;
@@ -76,61 +80,28 @@ fn options() -> Result<Options> {
         ghost_fluid: Some(GhostFluid::Swapped),
         safety: Safety::default(),
     };
-    let mut args = std::env::args().skip(1);
-    while let Some(flag) = args.next() {
-        let mut value = || {
-            args.next()
-                .ok_or_else(|| Error::invalid_parameter(flag.clone(), "", "needs a value"))
-        };
+    let mut flags = Flags::from_env();
+    while let Some(flag) = flags.next_flag() {
         match flag.as_str() {
-            "--cells" => {
-                let v = value()?;
-                o.cells =
-                    v.parse().ok().filter(|&n: &usize| n >= 10).ok_or_else(|| {
-                        Error::invalid_parameter("--cells", &v, "an integer >= 10")
-                    })?;
-            }
-            "--end" => {
-                let v = value()?;
-                o.end = v
-                    .parse()
-                    .ok()
-                    .filter(|&t: &f64| t > 0.0 && t.is_finite())
-                    .ok_or_else(|| Error::invalid_parameter("--end", &v, "a time > 0 (s)"))?;
-            }
-            "--out" => o.out = PathBuf::from(value()?),
+            "--cells" => o.cells = flags.cells(&flag, 10)?,
+            "--end" => o.end = flags.time(&flag)?,
+            "--out" => o.out = PathBuf::from(flags.value(&flag)?),
+            "--threads" => o.threads = Some(flags.cells(&flag, 1)?),
             "--retries" => {
-                let v = value()?;
-                o.safety.halvings = v.parse().ok().filter(|&n: &u32| n <= 10).ok_or_else(|| {
-                    Error::invalid_parameter("--retries", &v, "an integer in 0..=10")
-                })?;
+                o.safety.halvings =
+                    flags.parsed(&flag, |&n: &u32| n <= 10, "an integer in 0..=10")?
             }
             "--first-order-retry" => o.safety.first_order = true,
             "--ghost-fluid" => {
-                o.ghost_fluid = match value()?.as_str() {
-                    "swapped" => Some(GhostFluid::Swapped),
-                    "off" => None,
-                    v => {
-                        return Err(Error::invalid_parameter(
-                            "--ghost-fluid",
-                            v,
-                            "\"swapped\" or \"off\"",
-                        ));
-                    }
-                }
-            }
-            "--threads" => {
-                let v = value()?;
-                o.threads =
-                    Some(v.parse().ok().filter(|&n: &usize| n >= 1).ok_or_else(|| {
-                        Error::invalid_parameter("--threads", &v, "an integer >= 1")
-                    })?);
+                o.ghost_fluid = flags.choice(
+                    &flag,
+                    &[("swapped", Some(GhostFluid::Swapped)), ("off", None)],
+                )?
             }
             other => {
-                return Err(Error::invalid_parameter(
-                    "argument",
+                return Err(unknown(
                     other,
-                    "expected --cells N, --end T, --out DIR, --threads K, --ghost-fluid swapped|off, --retries N or --first-order-retry",
+                    "--cells N, --end T, --out DIR, --threads K, --ghost-fluid swapped|off, --retries N or --first-order-retry",
                 ));
             }
         }

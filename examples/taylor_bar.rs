@@ -57,7 +57,11 @@ use solidfluid::scheme::{
     Boundary, Geometry, Grid, Grid2, Limiter, PlaneBoundaries, PlaneSettings, PlaneSimulation,
     Reconstruction, Splitting, TimeStepping,
 };
-use solidfluid::{Error, Fluid, Result, Solid, presets};
+use solidfluid::{Fluid, Result, Solid, presets};
+
+#[path = "common/args.rs"]
+mod args;
+use args::{Flags, unknown};
 
 const LENGTH: f64 = 35e-3;
 const RADIUS: f64 = 15e-3;
@@ -90,68 +94,26 @@ fn options() -> Result<Options> {
         wall: Wall::Slip,
         ghost_fluid: Some(GhostFluid::Swapped),
     };
-    let mut args = std::env::args().skip(1);
-    while let Some(flag) = args.next() {
-        let mut value = || {
-            args.next()
-                .ok_or_else(|| Error::invalid_parameter(flag.clone(), "", "needs a value"))
-        };
+    let mut flags = Flags::from_env();
+    while let Some(flag) = flags.next_flag() {
         match flag.as_str() {
-            "--cells" => {
-                let v = value()?;
-                o.cells =
-                    v.parse().ok().filter(|&n: &usize| n >= 14).ok_or_else(|| {
-                        Error::invalid_parameter("--cells", &v, "an integer >= 14")
-                    })?;
-            }
-            "--end" => {
-                let v = value()?;
-                o.end = v
-                    .parse()
-                    .ok()
-                    .filter(|&t: &f64| t > 0.0 && t.is_finite())
-                    .ok_or_else(|| Error::invalid_parameter("--end", &v, "a time > 0 (s)"))?;
-            }
-            "--out" => o.out = PathBuf::from(value()?),
-            "--threads" => {
-                let v = value()?;
-                o.threads =
-                    Some(v.parse().ok().filter(|&n: &usize| n >= 1).ok_or_else(|| {
-                        Error::invalid_parameter("--threads", &v, "an integer >= 1")
-                    })?);
-            }
+            "--cells" => o.cells = flags.cells(&flag, 14)?,
+            "--end" => o.end = flags.time(&flag)?,
+            "--out" => o.out = PathBuf::from(flags.value(&flag)?),
+            "--threads" => o.threads = Some(flags.cells(&flag, 1)?),
             "--wall" => {
-                o.wall = match value()?.as_str() {
-                    "slip" => Wall::Slip,
-                    "noslip" => Wall::NoSlip,
-                    v => {
-                        return Err(Error::invalid_parameter(
-                            "--wall",
-                            v,
-                            "\"slip\" or \"noslip\"",
-                        ));
-                    }
-                }
+                o.wall = flags.choice(&flag, &[("slip", Wall::Slip), ("noslip", Wall::NoSlip)])?
             }
             "--ghost-fluid" => {
-                o.ghost_fluid = match value()?.as_str() {
-                    "swapped" => Some(GhostFluid::Swapped),
-                    "off" => None,
-                    v => {
-                        return Err(Error::invalid_parameter(
-                            "--ghost-fluid",
-                            v,
-                            "\"swapped\" or \"off\"",
-                        ));
-                    }
-                }
+                o.ghost_fluid = flags.choice(
+                    &flag,
+                    &[("swapped", Some(GhostFluid::Swapped)), ("off", None)],
+                )?
             }
             other => {
-                return Err(Error::invalid_parameter(
-                    "argument",
+                return Err(unknown(
                     other,
-                    "expected --cells NX, --end T, --out DIR, --threads K, --wall slip|noslip \
-                     or --ghost-fluid swapped|off",
+                    "--cells NX, --end T, --out DIR, --threads K, --wall slip|noslip or --ghost-fluid swapped|off",
                 ));
             }
         }

@@ -156,6 +156,22 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> SolidFluid<T, E, S> {
         Ok(w)
     }
 
+    /// The primitive variables of a stored state with the solid's specific shear energy
+    /// and deviator, from one evaluation of the shear energy (the errors of
+    /// [`Model::prim`]).
+    fn prim_with_shear(
+        &self,
+        s: &SVector<T, 13>,
+    ) -> Result<(SVector<T, 12>, T, PlaneDeviator<T>), StateError> {
+        let mut w = Self::unpressured_prim(s)?;
+        let (ee, dev) = self
+            .solid
+            .shear()
+            .plane_energy_and_stress(w[1], &Self::finger(&w));
+        self.set_pressures(&mut w, s, ee)?;
+        Ok((w, ee, dev))
+    }
+
     /// The phase pressures of stored state `s` into `w`, given the solid's specific shear
     /// energy `ee`.
     fn set_pressures(
@@ -312,12 +328,7 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> Model<T> for SolidFluid<T, E, S
     /// One evaluation of the shear energy and deviator serves both the solid pressure
     /// and the stresses.
     fn local_of_state(&self, s: &Self::State) -> Result<Self::Local, StateError> {
-        let mut w = Self::unpressured_prim(s)?;
-        let (ee, dev) = self
-            .solid
-            .shear()
-            .plane_energy_and_stress(w[1], &Self::finger(&w));
-        self.set_pressures(&mut w, s, ee)?;
+        let (w, ee, dev) = self.prim_with_shear(s)?;
         // What `local` checks besides is implied here: positive finite phase densities
         // and admissible pressures by `set_pressures`, finite cobasis entries by the
         // finite `det E`.
@@ -367,12 +378,7 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> Model<T> for SolidFluid<T, E, S
         &self,
         s: &Self::State,
     ) -> Result<(Self::State, Self::State), StateError> {
-        let mut w = Self::unpressured_prim(s)?;
-        let (ee, dev) = self
-            .solid
-            .shear()
-            .plane_energy_and_stress(w[1], &Self::finger(&w));
-        self.set_pressures(&mut w, s, ee)?;
+        let (w, _, dev) = self.prim_with_shear(s)?;
         Ok(Self::coefficients(&w, dev.s11, dev.s12))
     }
 

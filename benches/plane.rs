@@ -12,7 +12,7 @@
 use criterion::{BatchSize, Criterion, SamplingMode, Throughput, criterion_group, criterion_main};
 use nalgebra::SVector;
 use solidfluid::model::{GhostFluid, Model, SolidFluid, TwoFluid, Wall};
-use solidfluid::relax::{PressureRelaxation, Relaxation};
+use solidfluid::relax::{PressureRelaxation, Relaxation, impact_relaxations};
 use solidfluid::riemann::{Hllc, RiemannSolver};
 use solidfluid::scheme::{
     Boundary, Geometry, Grid, Grid2, Limiter, PlaneBoundaries, PlaneSettings, PlaneSimulation,
@@ -21,7 +21,7 @@ use solidfluid::scheme::{
 use solidfluid::{Fluid, Solid, StiffenedGas, presets};
 
 mod common;
-use common::{short, solid_relaxations};
+use common::short;
 
 const CELLS: usize = 140;
 
@@ -78,7 +78,7 @@ fn steps(c: &mut Criterion) {
     let impact = SolidFluid::new(cu, air)
         .with_sliding(0.5, Some(GhostFluid::Swapped))
         .unwrap();
-    let relax = solid_relaxations();
+    let relax = impact_relaxations();
     let heavy = StiffenedGas::new(1.6, 0.0).unwrap();
     let gases = TwoFluid::new(heavy, *air.eos());
     for threads in [1, 2] {

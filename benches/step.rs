@@ -18,7 +18,7 @@ use criterion::{
 };
 use nalgebra::SVector;
 use solidfluid::model::{Euler, GhostFluid, Model, SolidFluid, TwoFluid};
-use solidfluid::relax::{PressureRelaxation, Relaxation};
+use solidfluid::relax::{PressureRelaxation, Relaxation, impact_relaxations};
 use solidfluid::riemann::{Hllc, RiemannSolver};
 use solidfluid::scheme::{
     Boundary, Grid, Limiter, Reconstruction, Settings, Simulation, TimeStepping,
@@ -26,7 +26,7 @@ use solidfluid::scheme::{
 use solidfluid::{Fluid, Solid, StiffenedGas, presets};
 
 mod common;
-use common::{short, solid_relaxations};
+use common::short;
 
 const CELLS: usize = 2000;
 
@@ -75,7 +75,7 @@ fn steps(c: &mut Criterion) {
     let wilkins = SolidFluid::new(al, air)
         .with_sliding(0.5, Some(GhostFluid::Swapped))
         .unwrap();
-    let plastic = solid_relaxations();
+    let plastic = impact_relaxations();
     let solid = |a: f64, rho: f64, u: f64, v: f64| {
         SVector::from([a, rho, 1.2, u, v, 1e5, 1e5, 1.0, 0.0, 0.0, 1.0, 1.0])
     };

@@ -38,9 +38,7 @@ use solidfluid::geometry::{Shape, coverage};
 use solidfluid::model::{GhostFluid, Model, SolidFluid};
 use solidfluid::output::{ImageGrid, PvdSeries, write_vti};
 use solidfluid::plot::{ColourScale, FieldMap, MapOptions, field_map_png};
-use solidfluid::relax::{
-    PlasticRelaxation, PlasticVariant, PressureRelaxation, ResidualSolidReset,
-};
+use solidfluid::relax::{ImpactRelaxations, impact_relaxations};
 use solidfluid::riemann::Hllc;
 use solidfluid::scene::Progress;
 use solidfluid::scheme::{
@@ -109,10 +107,7 @@ fn options() -> Result<Options> {
     Ok(o)
 }
 
-type Relax = (
-    ResidualSolidReset<f64>,
-    (PlasticRelaxation<f64>, PressureRelaxation),
-);
+type Relax = ImpactRelaxations<f64>;
 type Sim = PlaneSimulation<f64, SolidFluid, Hllc, Relax>;
 
 /// The initial field: covered fractions of the projectile and the plate in each cell.
@@ -145,13 +140,7 @@ fn simulation(
             Ok(model.state(&model.local(&w)?))
         })
         .collect::<Result<Vec<_>>>()?;
-    let relax = (
-        ResidualSolidReset { alpha_max: 0.01 },
-        (
-            PlasticRelaxation::new(PlasticVariant::Instantaneous)?,
-            PressureRelaxation::default(),
-        ),
-    );
+    let relax = impact_relaxations();
     let settings = PlaneSettings {
         reconstruction: Reconstruction::Muscl(Limiter::Minmod),
         cfl: 0.8,

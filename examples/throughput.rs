@@ -25,9 +25,7 @@
 
 use nalgebra::SVector;
 use solidfluid::model::{GhostFluid, Model, SolidFluid, TwoFluid, Vector};
-use solidfluid::relax::{
-    PlasticRelaxation, PlasticVariant, PressureRelaxation, Relaxation, ResidualSolidReset,
-};
+use solidfluid::relax::{ImpactRelaxations, PressureRelaxation, Relaxation, impact_relaxations};
 use solidfluid::riemann::{Hllc, RiemannSolver};
 use solidfluid::scheme::{
     Boundary, Geometry, Grid, Grid2, Limiter, PlaneBoundaries, PlaneSettings, PlaneSimulation,
@@ -188,20 +186,7 @@ fn water_air() -> Result<Simulation<f64, TwoFluid<StiffenedGas>, Hllc, PressureR
     )
 }
 
-type SolidRelax = (
-    ResidualSolidReset<f64>,
-    (PlasticRelaxation<f64>, PressureRelaxation),
-);
-
-fn solid_relax() -> Result<SolidRelax> {
-    Ok((
-        ResidualSolidReset { alpha_max: 0.01 },
-        (
-            PlasticRelaxation::new(PlasticVariant::Instantaneous)?,
-            PressureRelaxation::default(),
-        ),
-    ))
-}
+type SolidRelax = ImpactRelaxations<f64>;
 
 fn wilkins() -> Result<Simulation<f64, SolidFluid, Hllc, SolidRelax>> {
     let al: Solid = presets::aluminium_wilkins();
@@ -223,7 +208,7 @@ fn wilkins() -> Result<Simulation<f64, SolidFluid, Hllc, SolidRelax>> {
         cfl: 0.8,
         boundaries: [Boundary::Transmissive; 2],
     };
-    Simulation::new(model, Hllc, solid_relax()?, grid, settings, states)
+    Simulation::new(model, Hllc, impact_relaxations(), grid, settings, states)
 }
 
 fn plane(threads: usize) -> Result<PlaneSimulation<f64, SolidFluid, Hllc, SolidRelax>> {
@@ -255,5 +240,5 @@ fn plane(threads: usize) -> Result<PlaneSimulation<f64, SolidFluid, Hllc, SolidR
         threads: Some(threads),
         geometry: Geometry::Planar,
     };
-    PlaneSimulation::new(model, Hllc, solid_relax()?, grid, settings, states)
+    PlaneSimulation::new(model, Hllc, impact_relaxations(), grid, settings, states)
 }

@@ -3,9 +3,6 @@
 #![allow(dead_code)]
 
 use criterion::{BenchmarkGroup, measurement::WallTime};
-use solidfluid::relax::{
-    PlasticRelaxation, PlasticVariant, PressureRelaxation, ResidualSolidReset,
-};
 use std::time::Duration;
 
 /// Deterministic pseudo-random numbers in [0, 1) (no RNG dependency in benches).
@@ -23,19 +20,4 @@ pub fn short(g: &mut BenchmarkGroup<'_, WallTime>, samples: usize) {
     g.warm_up_time(Duration::from_secs(1))
         .measurement_time(Duration::from_secs(3))
         .sample_size(samples);
-}
-
-/// The relaxations of the paper's solid cases: residual-solid reset below
-/// `alpha_s = 0.01`, instantaneous plastic relaxation, pressure relaxation.
-pub fn solid_relaxations() -> (
-    ResidualSolidReset<f64>,
-    (PlasticRelaxation<f64>, PressureRelaxation),
-) {
-    (
-        ResidualSolidReset { alpha_max: 0.01 },
-        (
-            PlasticRelaxation::new(PlasticVariant::Instantaneous).unwrap(),
-            PressureRelaxation::default(),
-        ),
-    )
 }

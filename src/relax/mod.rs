@@ -18,6 +18,29 @@ pub use reset::ResidualSolidReset;
 use crate::model::Model;
 use crate::{Real, StateError};
 
+/// The relaxations of the paper's impact scenes, in the order they act after each step
+/// (model spec §7.1): the residual-solid reset, the plastic relaxation, then the stiff
+/// pressure equilibrium.
+pub type ImpactRelaxations<T> = (
+    ResidualSolidReset<T>,
+    (PlasticRelaxation<T>, PressureRelaxation),
+);
+
+/// [`ImpactRelaxations`] with the reset below `alpha_s = 0.01`, instantaneous
+/// plasticity and the closed-form pressure equilibrium: what the crate's impact examples
+/// (Wilkins, the plate impact, the Taylor bar, the disc perforation) use.
+pub fn impact_relaxations<T: Real>() -> ImpactRelaxations<T> {
+    (
+        ResidualSolidReset {
+            alpha_max: T::lit(0.01),
+        },
+        (
+            PlasticRelaxation::instantaneous(),
+            PressureRelaxation::default(),
+        ),
+    )
+}
+
 /// A relaxation operator acting on one cell's stored state over a time step `dt`.
 pub trait Relaxation<T: Real, M: Model<T>>: Clone + std::fmt::Debug + Send + Sync {
     /// Relaxes `state` in place; on error the state may be partly modified (the driver

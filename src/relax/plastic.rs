@@ -65,6 +65,15 @@ pub struct PlasticRelaxation<T> {
 }
 
 impl<T: Real> PlasticRelaxation<T> {
+    /// The instantaneous projection onto the yield surface (which needs no parameter),
+    /// acting in every cell with solid.
+    pub fn instantaneous() -> Self {
+        PlasticRelaxation {
+            variant: PlasticVariant::Instantaneous,
+            alpha_min: T::zero(),
+        }
+    }
+
     /// The operator for `variant`, acting in every cell with solid.
     ///
     /// # Errors

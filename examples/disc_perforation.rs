@@ -231,7 +231,9 @@ fn main() -> Result<()> {
     let mut series = PvdSeries::new(o.out.join("fields.pvd"));
     let start = Instant::now();
     let mut bar = Progress::new(true, o.end);
-    for (k, &t) in TIMES.iter().filter(|&&t| t <= o.end).enumerate() {
+    // The output times before the end, then the end itself (an output time or not).
+    let stops = TIMES.iter().copied().filter(|&t| t < o.end);
+    for (k, t) in stops.chain(std::iter::once(o.end)).enumerate() {
         let mut run = Ok(());
         while sim.time() < t && run.is_ok() {
             run = sim.advance(t).map(|_| bar.update(sim.time(), sim.steps()));

@@ -90,12 +90,7 @@ fn options() -> Result<Options> {
                     flags.parsed(&flag, |&n: &u32| n <= 10, "an integer in 0..=10")?
             }
             "--first-order-retry" => o.safety.first_order = true,
-            "--ghost-fluid" => {
-                o.ghost_fluid = flags.choice(
-                    &flag,
-                    &[("swapped", Some(GhostFluid::Swapped)), ("off", None)],
-                )?
-            }
+            "--ghost-fluid" => o.ghost_fluid = flags.ghost_fluid(&flag)?,
             other => {
                 return Err(unknown(
                     other,
@@ -277,8 +272,10 @@ fn main() -> Result<()> {
     let mut series = PvdSeries::new(o.out.join("fields.pvd"));
     let start = Instant::now();
     let mut stepping = 0.0;
-    let mut bar = Progress::new(true, o.end.min(TIMES[3]));
-    for (k, &t) in TIMES.iter().filter(|&&t| t <= o.end).enumerate() {
+    let mut bar = Progress::new(true, o.end);
+    // The paper's output times before the end, then the end itself.
+    let stops = TIMES.iter().copied().filter(|&t| t < o.end);
+    for (k, t) in stops.chain(std::iter::once(o.end)).enumerate() {
         let t0 = Instant::now();
         let mut run = Ok(());
         while sim.time() < t && run.is_ok() {

@@ -102,12 +102,7 @@ fn options() -> Result<Options> {
             "--wall" => {
                 o.wall = flags.choice(&flag, &[("slip", Wall::Slip), ("noslip", Wall::NoSlip)])?
             }
-            "--ghost-fluid" => {
-                o.ghost_fluid = flags.choice(
-                    &flag,
-                    &[("swapped", Some(GhostFluid::Swapped)), ("off", None)],
-                )?
-            }
+            "--ghost-fluid" => o.ghost_fluid = flags.ghost_fluid(&flag)?,
             other => {
                 return Err(unknown(
                     other,

@@ -3,6 +3,7 @@
 //! example uses the part it needs.
 #![allow(dead_code)]
 
+use solidfluid::model::GhostFluid;
 use solidfluid::{Error, Result};
 use std::str::FromStr;
 
@@ -52,6 +53,15 @@ impl Flags {
                 let names: Vec<_> = choices.iter().map(|(n, _)| format!("\"{n}\"")).collect();
                 Error::invalid_parameter(flag, &v, format!("one of {}", names.join(", ")))
             })
+    }
+
+    /// The ghost-fluid treatment at sliding contacts: `swapped` or `off` (the
+    /// `sigma*_12 = 0` switch alone).
+    pub fn ghost_fluid(&mut self, flag: &str) -> Result<Option<GhostFluid>> {
+        self.choice(
+            flag,
+            &[("swapped", Some(GhostFluid::Swapped)), ("off", None)],
+        )
     }
 
     /// A positive cell count of at least `min`.

@@ -38,8 +38,12 @@ pub(crate) struct Numerics<'a, M, R, X> {
 #[derive(Debug, Clone)]
 pub(crate) struct LineSweep<T: Real, M: Model<T>> {
     locals: Vec<M::Local>,
+    /// The MUSCL–Hancock face states of the extended cells whose `reconstructed` flag is
+    /// set; the others take their first-order `locals` (so these buffers are only grown,
+    /// never refilled: copying every local state twice per sweep cost 10 % of a step).
     minus: Vec<M::Local>,
     plus: Vec<M::Local>,
+    reconstructed: Vec<bool>,
     coeffs: Vec<Coefficients<M::State>>,
     /// Whether each extended cell counts as solid (filled only with sliding).
     solid: Vec<bool>,
@@ -54,6 +58,7 @@ impl<T: Real, M: Model<T>> Default for LineSweep<T, M> {
             locals: Vec::new(),
             minus: Vec::new(),
             plus: Vec::new(),
+            reconstructed: Vec::new(),
             coeffs: Vec::new(),
             solid: Vec::new(),
             faces: Vec::new(),
@@ -101,10 +106,8 @@ impl<T: Real, M: Model<T>> LineSweep<T, M> {
         // Every buffer of the line is this long (the faces one shorter): reserving it
         // once avoids growing them cell by cell in a fresh sweep buffer.
         let extended = n + 2 * GHOSTS;
-        for b in [&mut self.locals, &mut self.minus, &mut self.plus] {
-            b.clear();
-            b.reserve(extended);
-        }
+        self.locals.clear();
+        self.locals.reserve(extended);
         self.coeffs.clear();
         self.coeffs.reserve(extended);
         self.solid.clear();
@@ -134,36 +137,40 @@ impl<T: Real, M: Model<T>> LineSweep<T, M> {
         }
     }
 
-    /// Face states `minus`/`plus` and non-conservative coefficients of every extended
-    /// cell; `half_step` is `dt / (2 dx)`. First order everywhere, then the MUSCL–Hancock
-    /// states written over it where they apply.
+    /// Non-conservative coefficients of every extended cell, and the MUSCL–Hancock face
+    /// states `minus`/`plus` of the cells where they apply (flagged in `reconstructed`;
+    /// the others keep their first-order state); `half_step` is `dt / (2 dx)`.
     fn reconstruct(&mut self, model: &M, reconstruction: Reconstruction, half_step: T) {
         let LineSweep {
             locals,
             minus,
             plus,
+            reconstructed,
             coeffs,
             solid,
             ..
         } = self;
-        minus.clear();
-        minus.extend_from_slice(locals);
-        plus.clear();
-        plus.extend_from_slice(locals);
+        let extended = locals.len();
+        reconstructed.clear();
+        reconstructed.resize(extended, false);
         coeffs.clear();
         coeffs.extend(locals.iter().map(|l| model.nonconservative(l)));
         let Reconstruction::Muscl(limiter) = reconstruction else {
             return;
         };
+        if minus.len() < extended {
+            minus.resize(extended, locals[0]);
+            plus.resize(extended, locals[0]);
+        }
         // With sliding, cells next to a material interface stay first order: a slope
         // across the interface would carry the other material's tangential velocity into
         // this cell's face states and undo the ghost-fluid decoupling.
         let at_interface = |e: usize| {
             model.sliding().is_some() && (solid[e - 1] != solid[e] || solid[e + 1] != solid[e])
         };
-        for e in 1..locals.len() - 1 {
+        for e in 1..extended - 1 {
             if !at_interface(e) {
-                hancock(
+                reconstructed[e] = hancock(
                     model,
                     limiter,
                     half_step,
@@ -174,13 +181,23 @@ impl<T: Real, M: Model<T>> LineSweep<T, M> {
         }
     }
 
+    /// The state of extended cell `e` at its left (`minus`) or right face.
+    #[inline]
+    fn face_state(&self, e: usize, right: bool) -> &M::Local {
+        match (self.reconstructed[e], right) {
+            (false, _) => &self.locals[e],
+            (true, false) => &self.minus[e],
+            (true, true) => &self.plus[e],
+        }
+    }
+
     /// Riemann problems at the `n + 1` faces, two at ghost-fluid faces.
     fn solve_faces<R: RiemannSolver<T, M>>(&mut self, model: &M, riemann: &R, n: usize) {
         let sliding = model.sliding();
         self.faces.clear();
         for f in 0..=n {
             let (a, b) = (f + GHOSTS - 1, f + GHOSTS);
-            let (l, r) = (&self.plus[a], &self.minus[b]);
+            let (l, r) = (self.face_state(a, true), self.face_state(b, false));
             let interface = sliding.filter(|_| self.solid[a] != self.solid[b]);
             let fluxes = match interface {
                 // Between equal states every consistent solver gives the physical flux:
@@ -262,15 +279,16 @@ impl<T: Real, M: Model<T>> LineSweep<T, M> {
 
 /// The MUSCL–Hancock face states of the centre of `cells` (left, centre, right) and the
 /// non-conservative coefficients at the mean of its two predicted states (spec §7.3),
-/// written over the first-order values in `out` unless a reconstructed or predicted state
-/// is invalid (then `out` keeps them; the coefficients fall back to the centre's alone).
+/// written into `out`; returns whether it wrote the face states. It writes nothing, and
+/// the first-order values apply, where the slopes are zero or a reconstructed or
+/// predicted state is invalid (the coefficients then stay the centre's alone).
 fn hancock<T: Real, M: Model<T>>(
     model: &M,
     limiter: Limiter,
     half_step: T,
     [left, centre, right]: [&M::Local; 3],
     (minus, plus, coeffs): (&mut M::Local, &mut M::Local, &mut Coefficients<M::State>),
-) {
+) -> bool {
     let half = T::lit(0.5);
     let w = model.prim_of(centre);
     let (wl, wr) = (model.prim_of(left), model.prim_of(right));
@@ -281,13 +299,13 @@ fn hancock<T: Real, M: Model<T>>(
         flat &= delta[k] == T::zero();
     }
     // Zero slopes: the face states are the centre's and the predictor's correction is
-    // exactly zero, so the first-order values already in `out` are the Hancock ones
-    // (without the round-off of converting them back and forth).
+    // exactly zero, so the first-order values are the Hancock ones (without the
+    // round-off of converting them back and forth).
     if flat {
-        return;
+        return false;
     }
     let (Ok(lm), Ok(lp)) = (model.local(&(w - delta)), model.local(&(w + delta))) else {
-        return;
+        return false;
     };
     let (h, k) = *coeffs;
     let (mm, mp) = (model.mechanics(&lm), model.mechanics(&lp));
@@ -295,13 +313,14 @@ fn hancock<T: Real, M: Model<T>>(
         (model.flux(&lm) - model.flux(&lp) + h * (mm.u - mp.u) + k * (mm.v - mp.v)) * half_step;
     let (vm, vp) = (model.state(&lm) + corr, model.state(&lp) + corr);
     let (Ok(lm), Ok(lp)) = (model.local_of_state(&vm), model.local_of_state(&vp)) else {
-        return;
+        return false;
     };
     *minus = lm;
     *plus = lp;
     if let Ok(hk) = model.nonconservative_of_state(&((vm + vp) * half)) {
         *coeffs = hk;
     }
+    true
 }
 
 /// [`relax`] of `states`, through `memo` (the last inputs and results of these cells)

@@ -4,7 +4,8 @@
 //!
 //! ```text
 //! cargo run --release --example taylor_bar -- [--cells NX] [--end T] [--threads K]
-//!     [--wall slip|noslip] [--ghost-fluid swapped|off] [--out DIR]
+//!     [--wall slip|noslip] [--ghost-fluid swapped|off] [--residual A]
+//!     [--out DIR]
 //! ```
 //!
 //! Domain `x` (axial) in [0, 35] mm, `r` in [0, 15] mm; `--cells NX` axial cells (the
@@ -15,28 +16,46 @@
 //! transmissive. Copper: stiffened gas `gamma = 4.22`, `p_inf = 34.2 GPa`,
 //! `rho0 = 8900 kg/m3`, `mu = 43.3 GPa`, von Mises `sigma_Y = 490 MPa`, no hardening
 //! (instantaneous plastic relaxation); air: ideal gas `gamma = 1.4`, 1 kg/m3; 1e5 Pa;
-//! residual volume fractions 1e-4. Numerics: MUSCL–Hancock (minmod), HLLC, CFL 0.8,
-//! alternating splitting, sliding at solid–air faces with the swapped ghost fluid
+//! residual volume fractions 1e-4 (`--residual`). Numerics: MUSCL–Hancock (minmod),
+//! HLLC, CFL 0.8, alternating splitting, sliding at solid–air faces with the swapped ghost fluid
 //! (`--ghost-fluid off`: the `sigma*_12 = 0` switch only, which conserves energy exactly).
 //! Cells cut by the rod's surface take the area fraction it covers (4 × 4 sub-samples),
 //! with the mass-weighted velocity.
 //!
-//! The run stops when the solid's mean axial velocity (its momentum over its mass) is
-//! below 5 m/s in magnitude (the paper's "at rest"), or at `--end` (default 200 µs). It
-//! writes, at 2.5, 20, 40, 80 and 100 µs and at the end, `pressure_<t>us.png`,
-//! `interface_<t>us.png` (the mixture density with its 2000 kg/m3 contour, the paper's
-//! interface) and `fields_<k>.vti` with the series `fields.pvd`, into `--out` (default
+//! The run goes to `--end` (default 100 µs, the paper's last figure). The rod is *at
+//! rest* at the first step where the solid's mean axial velocity (its momentum over its
+//! mass) is below 5 m/s in magnitude (the paper's criterion): the lengths below are
+//! measured there. After that the rod rebounds off the wall, and the tension of the
+//! rebound opens gas voids in it (the residual air holds no tension), so the lengths at
+//! the end are reported too but are not the result. The example writes, at 2.5, 20, 40,
+//! 80 and 100 µs, at rest and at the end, `pressure_<t>us.png`, `interface_<t>us.png`
+//! (the mixture density with its 2000 kg/m3 contour, the paper's interface),
+//! `profile_<t>us.png` (the two measures of `X` below, along the rod) and
+//! `fields_<k>.vti` with the series `fields.pvd`, into `--out` (default
 //! `runs/taylor_bar`), and reports:
 //!
 //! - the final length `L1`: where the mixture density on the axis falls through
 //!   2000 kg/m3 (linear interpolation between cell centres);
-//! - the undeformed length `X`: the interface radius `R(x)` of each axial column is where
-//!   the density falls through 2000 kg/m3 along `r`; walking from the free end toward the
-//!   wall, `X = L1 - x_b` with `x_b` the first column whose `R(x)` exceeds the initial
-//!   radius 3.2 mm by more than the tolerance of two radial cells (0.1 mm at 700 × 300).
-//!   The rounded, diffuse corner of the free end has `R < 3.2` mm and counts as
-//!   undeformed, as it is;
-//! - Taylor's yield strength `sigma_Y = rho U^2 (L - X) / (2 (L - L1) ln(L / X))`;
+//! - the undeformed length `X`, measured two ways. Both walk from the free end toward the
+//!   wall and take `X = L1 - x_b`, with `x_b` the first column that counts as deformed:
+//!   - **by mass** (the primary measure): a column is deformed when its solid mass per
+//!     unit length, `m = sum_j alpha_s rho_s 2 pi r_j dr`, exceeds the initial one by more
+//!     than 2 %. Plastic flow keeps the volume, so `m / m0 = 1 / lambda` with `lambda` the
+//!     column's axial stretch, and `m / m0 - 1` is its axial compression to first order;
+//!     2 % is about five times the largest elastic axial
+//!     strain `sigma_Y / E = 0.42 %`, so elastic waves still ringing in the rod do not
+//!     count. `m` is a sum of conserved masses over the whole column, so it does not
+//!     depend on how diffuse the interface is, nor on gas voids;
+//!   - **by the contour** (model spec §8.3's suggestion): the interface radius `R(x)` of
+//!     each column is where the density falls through 2000 kg/m3 along `r`; a column is
+//!     deformed when `R(x)` exceeds the initial radius 3.2 mm by more than two radial
+//!     cells (0.1 mm at 700 × 300). The rounded, diffuse corner of the free end has
+//!     `R < 3.2` mm and counts as undeformed, as it is. This measure drifts with the
+//!     numerical diffusion of the interface: the contour of the undeformed shank moves
+//!     outward as the interface spreads (3.24 mm at rest at 700 × 300, 3.5 mm at 70 × 30),
+//!     which puts `x_b` too close to the wall and `X` too long;
+//! - Taylor's yield strength `sigma_Y = rho U^2 (L - X) / (2 (L - L1) ln(L / X))` with
+//!   each `X`;
 //! - the first four radial rows at mid-length (`x = L1 / 2`): `alpha_s`, the mixture
 //!   density and the pressure, which show any spurious gas channel along the axis;
 //! - the wall time and the cell-updates per second.
@@ -47,7 +66,9 @@ use std::time::Instant;
 use solidfluid::geometry::{Shape, coverage};
 use solidfluid::model::{GhostFluid, Model, SolidFluid, Wall};
 use solidfluid::output::{ImageGrid, PvdSeries, write_vti};
-use solidfluid::plot::{ColourScale, FieldMap, MapOptions, field_map_png};
+use solidfluid::plot::{
+    ColourScale, Curve, FieldMap, MapOptions, Panel, field_map_png, profiles_png,
+};
 use solidfluid::relax::{ImpactRelaxations, impact_relaxations};
 use solidfluid::riemann::Hllc;
 use solidfluid::scene::Progress;
@@ -66,7 +87,6 @@ const RADIUS: f64 = 15e-3;
 const ROD_L: f64 = 32.4e-3;
 const ROD_R: f64 = 3.2e-3;
 const SPEED: f64 = 227.0;
-const EPS: f64 = 1e-4;
 const P0: f64 = 1e5;
 const RHO_CU: f64 = 8900.0;
 const RHO_AIR: f64 = 1.0;
@@ -81,16 +101,18 @@ struct Options {
     threads: Option<usize>,
     wall: Wall,
     ghost_fluid: Option<GhostFluid>,
+    residual: f64,
 }
 
 fn options() -> Result<Options> {
     let mut o = Options {
         cells: 700,
-        end: 200e-6,
+        end: 100e-6,
         out: PathBuf::from("runs/taylor_bar"),
         threads: None,
         wall: Wall::Slip,
         ghost_fluid: Some(GhostFluid::Swapped),
+        residual: 1e-4,
     };
     let mut flags = Flags::from_env();
     while let Some(flag) = flags.next_flag() {
@@ -103,10 +125,18 @@ fn options() -> Result<Options> {
                 o.wall = flags.choice(&flag, &[("slip", Wall::Slip), ("noslip", Wall::NoSlip)])?
             }
             "--ghost-fluid" => o.ghost_fluid = flags.ghost_fluid(&flag)?,
+            "--residual" => {
+                o.residual = flags.parsed(
+                    &flag,
+                    |&a: &f64| a > 0.0 && a <= 1e-2,
+                    "a fraction in (0, 0.01]",
+                )?
+            }
             other => {
                 return Err(unknown(
                     other,
-                    "--cells NX, --end T, --out DIR, --threads K, --wall slip|noslip or --ghost-fluid swapped|off",
+                    "--cells NX, --end T, --out DIR, --threads K, --wall slip|noslip, \
+                     --ghost-fluid swapped|off or --residual A",
                 ));
             }
         }
@@ -128,7 +158,7 @@ fn simulation(o: &Options) -> Result<Sim> {
     let states = coverage(&rod, [0.0, 0.0], h, [nx, ny], 4)?
         .iter()
         .map(|&f| {
-            let a = f.clamp(EPS, 1.0 - EPS);
+            let a = f.clamp(o.residual, 1.0 - o.residual);
             let u = -SPEED * RHO_CU * f / (RHO_CU * a + RHO_AIR * (1.0 - a));
             let w = nalgebra::SVector::from([
                 a, RHO_CU, RHO_AIR, u, 0.0, P0, P0, 1.0, 0.0, 0.0, 1.0, 1.0,
@@ -164,6 +194,35 @@ fn solid_velocity(sim: &Sim) -> f64 {
     p / m
 }
 
+/// The solid's root-mean-square speed, `sqrt(sum m_s |v|^2 / sum m_s)` (m/s): zero only
+/// when every part of the solid is at rest, elastic ringing included.
+fn solid_rms_speed(sim: &Sim) -> f64 {
+    let nx = sim.grid().x.cells();
+    let (mut e, mut m) = (0.0, 0.0);
+    for (c, s) in sim.states().iter().enumerate() {
+        let r = sim.grid().y.centre(c / nx);
+        let rho = s[0] + s[1];
+        e += s[0] * r * (s[2] * s[2] + s[3] * s[3]) / (rho * rho);
+        m += s[0] * r;
+    }
+    (e / m).sqrt()
+}
+
+/// The solid mass per unit length of each axial column, `sum_j alpha_s rho_s 2 pi r_j dr`
+/// (kg/m).
+fn column_masses(sim: &Sim) -> Vec<f64> {
+    let g = sim.grid();
+    let (nx, ny) = g.cells();
+    let w = 2.0 * std::f64::consts::PI * g.y.dx();
+    (0..nx)
+        .map(|i| {
+            (0..ny)
+                .map(|j| sim.states()[g.index(i, j)][0] * g.y.centre(j) * w)
+                .sum()
+        })
+        .collect()
+}
+
 /// Where `f` falls through `level` last along `values` at the positions `centre(i)`
 /// (linear interpolation), or `None` if it never reaches it.
 fn last_crossing(values: &[f64], level: f64, centre: impl Fn(usize) -> f64) -> Option<f64> {
@@ -175,20 +234,70 @@ fn last_crossing(values: &[f64], level: f64, centre: impl Fn(usize) -> f64) -> O
     Some(centre(i) + f * (centre(i + 1) - centre(i)))
 }
 
-/// `(L1, X)` from the mixture densities (row-major).
-fn lengths(sim: &Sim, rho: &[f64]) -> (f64, f64) {
-    let g = sim.grid();
-    let (nx, ny) = g.cells();
-    let l1 = last_crossing(&rho[..nx], INTERFACE, |i| g.x.centre(i)).unwrap_or(0.0);
-    let tolerance = 2.0 * g.y.dx();
-    let deformed = (0..nx).rev().find(|&i| {
-        let column: Vec<f64> = (0..ny).map(|j| rho[i + nx * j]).collect();
-        g.x.centre(i) < l1
-            && last_crossing(&column, INTERFACE, |j| g.y.centre(j))
-                .is_some_and(|r| r > ROD_R + tolerance)
-    });
-    let x_b = deformed.map_or(0.0, |i| g.x.centre(i));
-    (l1, l1 - x_b)
+/// The axial compression above which a column counts as deformed in the mass measure of
+/// `X`: 2 %, about five times the largest elastic axial strain, `sigma_Y / E = 0.42 %`.
+const DEFORMED: f64 = 0.02;
+
+/// The lengths measured on the fields, and Taylor's yield strength from each `X`.
+struct Measures {
+    /// Final length `L1` on the axis (m).
+    l1: f64,
+    /// Undeformed length by the solid's mass per unit length (m).
+    x_mass: f64,
+    /// Undeformed length by the 2000 kg/m3 contour with a two-cell tolerance (m).
+    x_contour: f64,
+    /// Each column's axial compression `m / m0 - 1`.
+    compression: Vec<f64>,
+    /// Each column's interface radius `R(x)` (m; 0 where the density never reaches the level).
+    radius: Vec<f64>,
+}
+
+/// Taylor's formula `sigma_Y = rho U^2 (L - X) / (2 (L - L1) ln(L / X))` (Pa).
+fn taylor_yield(l1: f64, x: f64) -> f64 {
+    RHO_CU * SPEED * SPEED * (ROD_L - x) / (2.0 * (ROD_L - l1) * (ROD_L / x).ln())
+}
+
+impl Measures {
+    /// Measures `sim`, whose columns held the solid mass per unit length `m0` at the start.
+    fn new(sim: &Sim, m0: f64) -> Result<Self> {
+        let g = sim.grid();
+        let (nx, ny) = g.cells();
+        let rho: Vec<f64> = sim.profiles()?.iter().map(|r| r.0.rho).collect();
+        let l1 = last_crossing(&rho[..nx], INTERFACE, |i| g.x.centre(i)).unwrap_or(0.0);
+        let radius: Vec<f64> = (0..nx)
+            .map(|i| {
+                let column: Vec<f64> = (0..ny).map(|j| rho[g.index(i, j)]).collect();
+                last_crossing(&column, INTERFACE, |j| g.y.centre(j)).unwrap_or(0.0)
+            })
+            .collect();
+        let compression: Vec<f64> = column_masses(sim).iter().map(|m| m / m0 - 1.0).collect();
+        // Walking from the free end toward the wall, the first column that is deformed.
+        let undeformed = |deformed: &dyn Fn(usize) -> bool| {
+            let x_b = (0..nx)
+                .rev()
+                .find(|&i| g.x.centre(i) < l1 && deformed(i))
+                .map_or(0.0, |i| g.x.centre(i));
+            l1 - x_b
+        };
+        let tolerance = 2.0 * g.y.dx();
+        Ok(Measures {
+            l1,
+            x_mass: undeformed(&|i| compression[i] > DEFORMED),
+            x_contour: undeformed(&|i| radius[i] > ROD_R + tolerance),
+            compression,
+            radius,
+        })
+    }
+
+    /// Taylor's yield strength with the mass measure of `X` (Pa).
+    fn sigma_mass(&self) -> f64 {
+        taylor_yield(self.l1, self.x_mass)
+    }
+
+    /// Taylor's yield strength with the contour measure of `X` (Pa).
+    fn sigma_contour(&self) -> f64 {
+        taylor_yield(self.l1, self.x_contour)
+    }
 }
 
 /// Prints `alpha_s`, the mixture density and the pressure of the radial rows `0..4` in
@@ -213,7 +322,7 @@ fn print_axis_rows(sim: &Sim, l1: f64) -> Result<()> {
     Ok(())
 }
 
-fn write_output(sim: &Sim, out: &Path, k: usize, series: &mut PvdSeries) -> Result<()> {
+fn write_output(sim: &Sim, m0: f64, out: &Path, k: usize, series: &mut PvdSeries) -> Result<()> {
     let g = *sim.grid();
     let (nx, ny) = g.cells();
     let rows = sim.profiles()?;
@@ -284,14 +393,75 @@ fn write_output(sim: &Sim, out: &Path, k: usize, series: &mut PvdSeries) -> Resu
             size,
         },
     )?;
-    let (l1, x) = lengths(sim, &rho);
+    let m = Measures::new(sim, m0)?;
+    // The rod and 1 mm beyond its end; the compression clipped to -10..25 % (the wall's
+    // end reaches 250 %) so that the threshold's neighbourhood shows.
+    let shown = (0..nx).take_while(|&i| g.x.centre(i) < m.l1 + 1e-3).count();
+    let x_mm: Vec<f64> = (0..shown).map(|i| g.x.centre(i) * 1e3).collect();
+    let compression: Vec<f64> = m.compression[..shown]
+        .iter()
+        .map(|c| c * 100.0)
+        .map(|c| {
+            if (-10.0..=25.0).contains(&c) {
+                c
+            } else {
+                f64::NAN
+            }
+        })
+        .collect();
+    let radius: Vec<f64> = m.radius[..shown].iter().map(|r| r * 1e3).collect();
+    let threshold = vec![DEFORMED * 100.0; shown];
+    let initial = vec![ROD_R * 1e3; shown];
+    profiles_png(
+        &out.join(format!("profile_{t_us:.1}us.png")),
+        &format!("Taylor bar, t = {t_us:.1} µs ({nx}×{ny} cells)"),
+        "x, axial (mm)",
+        &[
+            Panel::new(
+                "m/m0 - 1 (%), clipped to -10..25",
+                vec![
+                    Curve::new("solid mass per length", &x_mm, &compression),
+                    Curve::new("deformed above", &x_mm, &threshold),
+                ],
+            ),
+            Panel::new(
+                "radius of the 2000 kg/m³ contour (mm)",
+                vec![
+                    Curve::new("R(x)", &x_mm, &radius),
+                    Curve::new("initial 3.2 mm", &x_mm, &initial),
+                ],
+            ),
+        ],
+        (1000, 420),
+    )?;
     println!(
-        "t = {t_us:6.1} us: solid mean axial velocity {:7.2} m/s, L1 = {:.2} mm, X = {:.2} mm",
+        "t = {t_us:6.1} us: solid mean axial velocity {:7.2} m/s, rms speed {:6.2} m/s, \
+         L1 = {:.2} mm, X = {:.2} mm (mass), {:.2} mm (contour)",
         solid_velocity(sim),
-        l1 * 1e3,
-        x * 1e3
+        solid_rms_speed(sim),
+        m.l1 * 1e3,
+        m.x_mass * 1e3,
+        m.x_contour * 1e3,
     );
     Ok(())
+}
+
+/// Prints the measures `m` taken at time `t` (s), with their label.
+fn report(label: &str, t: f64, velocity: f64, m: &Measures, dr: f64) {
+    println!(
+        "{label} (t = {:.1} us, solid mean axial velocity {velocity:.2} m/s): L1 = {:.2} mm \
+         (paper 22); X = {:.2} mm by the solid mass per length ({:.0} % compression), \
+         {:.2} mm by the contour ({:.0} um tolerance) (paper 13); Taylor sigma_Y = {:.0} MPa \
+         (mass X), {:.0} MPa (contour X) (input 490, paper 468)",
+        t * 1e6,
+        m.l1 * 1e3,
+        m.x_mass * 1e3,
+        DEFORMED * 100.0,
+        m.x_contour * 1e3,
+        2.0 * dr * 1e6,
+        m.sigma_mass() * 1e-6,
+        m.sigma_contour() * 1e-6
+    );
 }
 
 fn main() -> Result<()> {
@@ -299,21 +469,35 @@ fn main() -> Result<()> {
     std::fs::create_dir_all(&o.out)?;
     let mut sim = simulation(&o)?;
     let (nx, ny) = sim.grid().cells();
+    let dr = sim.grid().y.dx();
     println!(
-        "Taylor bar: {nx}×{ny} cells ({:.0} µm), wall {:?}, ghost fluid {:?}, until the solid \
-         is below {REST} m/s or {:.0} us",
+        "Taylor bar: {nx}×{ny} cells ({:.0} µm), wall {:?}, ghost fluid {:?}, residual {:e}, \
+         to {:.0} us (measured when the solid is below {REST} m/s)",
         sim.grid().x.dx() * 1e6,
         o.wall,
         o.ghost_fluid,
+        o.residual,
         o.end * 1e6
     );
+    let m0 = column_masses(&sim)[nx * 16 / 35];
     let mut series = PvdSeries::new(o.out.join("fields.pvd"));
     let start = Instant::now();
     let mut bar = Progress::new(true, o.end);
     let mut outputs = TIMES.iter().copied().filter(|&t| t < o.end).peekable();
     let mut k = 0;
+    // At rest: the time, the solid's mean velocity, the wall time to it, and the measures.
+    let mut rest: Option<(f64, f64, f64, Measures)> = None;
     let result = loop {
-        if solid_velocity(&sim).abs() < REST || sim.time() >= o.end {
+        if rest.is_none() && solid_velocity(&sim).abs() < REST {
+            write_output(&sim, m0, &o.out, k, &mut series)?;
+            k += 1;
+            let wall_s = start.elapsed().as_secs_f64();
+            let m = Measures::new(&sim, m0)?;
+            println!("at rest, the first radial rows at x = L1/2:");
+            print_axis_rows(&sim, m.l1)?;
+            rest = Some((sim.time(), solid_velocity(&sim), wall_s, m));
+        }
+        if sim.time() >= o.end {
             break Ok(());
         }
         let target = outputs.peek().copied().unwrap_or(o.end);
@@ -322,7 +506,7 @@ fn main() -> Result<()> {
         }
         bar.update(sim.time(), sim.steps());
         if sim.time() >= target && outputs.next().is_some() {
-            write_output(&sim, &o.out, k, &mut series)?;
+            write_output(&sim, m0, &o.out, k, &mut series)?;
             k += 1;
         }
     };
@@ -331,7 +515,7 @@ fn main() -> Result<()> {
         Ok(()) => bar.finish(),
         Err(_) => bar.abandon(),
     }
-    write_output(&sim, &o.out, k, &mut series)?;
+    write_output(&sim, m0, &o.out, k, &mut series)?;
     if let Err(e) = result {
         eprintln!(
             "breakdown: {e}; the last good state is in {}",
@@ -339,32 +523,35 @@ fn main() -> Result<()> {
         );
         return Err(e);
     }
-    let rho: Vec<f64> = sim.profiles()?.iter().map(|r| r.0.rho).collect();
-    let (l1, x) = lengths(&sim, &rho);
-    let sigma_y = RHO_CU * SPEED * SPEED * (ROD_L - x) / (2.0 * (ROD_L - l1) * (ROD_L / x).ln());
+    let end = Measures::new(&sim, m0)?;
+    report("at the end", sim.time(), solid_velocity(&sim), &end, dr);
+    let (t_rest, wall_rest, m) = match rest {
+        Some((t, u, w, m)) => {
+            report("at rest", t, u, &m, dr);
+            (t, w, m)
+        }
+        None => {
+            println!(
+                "the rod is not at rest by {:.0} us: the summary is at the end",
+                o.end * 1e6
+            );
+            (sim.time(), wall_s, end)
+        }
+    };
     let updates = (nx * ny * sim.steps()) as f64;
     println!(
-        "final (t = {:.1} us, solid mean axial velocity {:.2} m/s): L1 = {:.2} mm (paper 22), \
-         X = {:.2} mm (paper 13, tolerance {:.0} um), Taylor sigma_Y = {:.0} MPa (input 490, \
-         paper 468)",
-        sim.time() * 1e6,
-        solid_velocity(&sim),
-        l1 * 1e3,
-        x * 1e3,
-        2.0 * sim.grid().y.dx() * 1e6,
-        sigma_y * 1e-6
-    );
-    print_axis_rows(&sim, l1)?;
-    println!(
         "summary: cells={} steps={} t={:e} wall_s={wall_s:.1} cell_updates_per_s={:.3e} \
-         L1_mm={:.3} X_mm={:.3} sigma_Y_MPa={:.1}",
+         t_rest={t_rest:e} wall_s_rest={wall_rest:.1} L1_mm={:.3} X_mass_mm={:.3} \
+         X_contour_mm={:.3} sigma_Y_mass_MPa={:.1} sigma_Y_contour_MPa={:.1}",
         nx * ny,
         sim.steps(),
         sim.time(),
         updates / wall_s,
-        l1 * 1e3,
-        x * 1e3,
-        sigma_y * 1e-6
+        m.l1 * 1e3,
+        m.x_mass * 1e3,
+        m.x_contour * 1e3,
+        m.sigma_mass() * 1e-6,
+        m.sigma_contour() * 1e-6
     );
     Ok(())
 }

@@ -521,8 +521,8 @@ fn radial_elastic_wave_in_copper_follows_linear_elasticity() {
 // ---------------------------------------------------------------------------------------
 // (d) A reduced Taylor bar: conservation and the energy split.
 
-/// The paper's Taylor bar (spec §8.3) on 70 × 30 cells (0.5 mm; the paper's 700 × 300
-/// is ten times finer), in a closed box so that nothing leaves: the rigid wall at
+/// The paper's Taylor bar (spec §8.3) on 175 × 75 cells (0.2 mm; the paper's 700 × 300
+/// is four times finer each way), in a closed box so that nothing leaves: the rigid wall at
 /// `x = 0` and slip walls on the other sides, the axis at `r = 0`. Sliding at solid–air
 /// faces with the `sigma*_12 = 0` switch only (it conserves momentum and energy exactly;
 /// the ghost fluid would not). Runs until the solid's mean axial velocity is below
@@ -535,22 +535,25 @@ fn radial_elastic_wave_in_copper_follows_linear_elasticity() {
 /// (its kinetic energy, ringing included, is below 2% of the initial one) at a time
 /// after one elastic transit `L / c_l` and before `2 L / U` (the rear end travels
 /// `L - L1 < L`; decelerating uniformly it would stop after `2 (L - L1) / U`); its final
-/// length is within 15% of the paper's 22 mm (a coarse grid; `docs/validation.md` gives
-/// the resolution study).
+/// length is within 10% of the paper's 22 mm, and within 5% of the full-resolution
+/// result, 22.69 mm at 700 × 300 (`docs/validation.md`: the grids from 140 × 60 to
+/// 420 × 180 are 3.7% to 0.7% above it).
 ///
-/// Measured: at rest at 68.1 us (837 steps); mass and energy changes 1e-14; kinetic
-/// energy 240.42 J -> 0.38 J, of which the solid's internal energy gained 228.63 J (95%)
-/// and the gas's 11.42 J (4.8%: air in the diffuse cells at the rod's surface and at the
-/// wall, heated by the stiff pressure relaxation; 36.45 J, 15%, with the hoop cobasis
-/// and the phase energies' transport at the cell value, which grew a channel of hot gas
-/// along the axis, `docs/axisymmetric.md` §6); L1 = 23.99 mm.
+/// Measured: at rest at 71.8 us (2215 steps); mass and energy changes below 4e-14;
+/// kinetic energy 239.03 J -> 0.37 J, of which the solid's internal energy gained
+/// 235.41 J (98.5%: plastic work and heat) and the gas's 3.25 J (1.4%: air in the diffuse
+/// cells at the rod's surface and in the voids that open in the foot, heated by the stiff
+/// pressure relaxation; 4.8% on 70 × 30 cells, and 15% there with the hoop cobasis and
+/// the phase energies' transport at the cell value, which grew a channel of hot gas along
+/// the axis, `docs/axisymmetric.md` §6); L1 = 23.12 mm (5.1% above the paper's, 1.9%
+/// above the full resolution's). About a minute in release on one core.
 #[test]
 fn reduced_taylor_bar_stops_conserving_mass_and_energy() {
     use solidfluid::geometry::{Shape, coverage};
     use solidfluid::relax::ResidualSolidReset;
     const U0: f64 = 227.0;
     const EPS: f64 = 1e-4;
-    let (nx, ny) = (70, 30);
+    let (nx, ny) = (175, 75);
     let cu: Solid = presets::copper(presets::COPPER_YIELD_TAYLOR_BAR).unwrap();
     let model = SolidFluid::new(cu, presets::air())
         .with_sliding(0.5, None)
@@ -641,5 +644,6 @@ fn reduced_taylor_bar_stops_conserving_mass_and_energy() {
     );
     let c_l = 4764.0;
     assert!(sim.time() > 32.4e-3 / c_l && sim.time() < 2.0 * 32.4e-3 / U0);
-    assert!((length - 22e-3).abs() < 0.15 * 22e-3, "L1 = {length}");
+    assert!((length - 22e-3).abs() < 0.10 * 22e-3, "L1 = {length}");
+    assert!((length - 22.69e-3).abs() < 0.05 * 22.69e-3, "L1 = {length}");
 }

@@ -93,11 +93,14 @@ pub struct StateError {
     /// Its value (converted to `f64`).
     pub value: f64,
     /// Why it is not physical.
-    pub reason: &'static str,
+    pub reason: Cow<'static, str>,
     /// Index of the cell (one entry per grid direction), when known.
     pub cell: Option<Vec<usize>>,
     /// Simulation time in seconds, when known.
     pub time: Option<f64>,
+    /// The MPI rank whose block holds the cell, in a distributed run
+    /// ([`crate::parallel`]); `None` in a serial one.
+    pub rank: Option<usize>,
 }
 
 impl StateError {
@@ -106,9 +109,10 @@ impl StateError {
         StateError {
             variable: variable.into(),
             value,
-            reason,
+            reason: Cow::Borrowed(reason),
             cell: None,
             time: None,
+            rank: None,
         }
     }
 
@@ -121,6 +125,12 @@ impl StateError {
     /// Records the simulation time (s) at which the state was found.
     pub fn at_time(mut self, time: f64) -> Self {
         self.time = Some(time);
+        self
+    }
+
+    /// Records the rank whose block holds the cell (a distributed run).
+    pub fn at_rank(mut self, rank: usize) -> Self {
+        self.rank = Some(rank);
         self
     }
 }
@@ -138,6 +148,9 @@ impl fmt::Display for StateError {
         }
         if let Some(t) = self.time {
             write!(f, " at t = {t:e} s")?;
+        }
+        if let Some(r) = self.rank {
+            write!(f, " on rank {r}")?;
         }
         Ok(())
     }

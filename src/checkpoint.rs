@@ -361,6 +361,14 @@ fn parse(bytes: &[u8]) -> Result<Contents, String> {
     })
 }
 
+/// The error for a state restored from the checkpoint `path` that is not physical.
+pub(crate) fn invalid_state(path: &Path, e: Error) -> Error {
+    Error::Checkpoint {
+        path: path.to_path_buf(),
+        reason: format!("holds a state that is not physical: {e}"),
+    }
+}
+
 /// `nx x ny cells on [a, b] x [c, d] m`.
 fn describe(grid: &[Extent]) -> String {
     let cells: Vec<String> = grid.iter().map(|e| e.cells.to_string()).collect();
@@ -381,7 +389,7 @@ impl Contents {
 
     /// The error for a restored state that is not physical.
     pub(crate) fn invalid_state(&self, e: Error) -> Error {
-        self.error(format!("holds a state that is not physical: {e}"))
+        invalid_state(&self.path, e)
     }
 
     /// The contents, checked against the model's state components `names` and the

@@ -61,6 +61,7 @@ pub mod material;
 pub mod mixture;
 pub mod model;
 pub mod output;
+pub mod parallel;
 #[cfg(feature = "plot")]
 pub mod plot;
 pub mod real;

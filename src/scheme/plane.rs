@@ -13,11 +13,13 @@ use super::{
     Boundary, Grid, Reconstruction, Safety, TimeStepping, check_cfl, check_periodic_pair,
     check_stop, checked_step, with_safety,
 };
-use crate::checkpoint::{self, Extent, Saved};
+use crate::checkpoint::{self, Extent, Restored, Saved};
 use crate::model::{Model, Profile, Vector};
+use crate::parallel::{Decomposition, HALO, Neighbour, wire};
 use crate::relax::Relaxation;
 use crate::riemann::RiemannSolver;
 use crate::{Error, Real, Result, StateError};
+use std::ops::Range;
 use std::path::Path;
 
 /// A uniform Cartesian grid: cell `(i, j)` spans `[x_i, x_{i+1}] × [y_j, y_{j+1}]`.
@@ -160,6 +162,26 @@ impl<S, L> Default for FrameMemos<S, L> {
     }
 }
 
+/// The rows a [`PlaneSimulation`] stores: the whole grid, or in a distributed run its
+/// slab with [`HALO`] rows on each side that borders another slab.
+#[derive(Debug, Clone, PartialEq)]
+struct Layout {
+    /// Stored rows.
+    rows: usize,
+    /// The grid row `j` of stored row 0.
+    first: usize,
+    /// The stored rows this rank owns (all of them in a serial run).
+    owned: Range<usize>,
+}
+
+/// A distributed run's decomposition and the ranks that hold the neighbouring slabs.
+#[derive(Debug, Clone)]
+struct Slab {
+    decomposition: Decomposition,
+    below: Option<usize>,
+    above: Option<usize>,
+}
+
 /// A 2D plane simulation: model `M`, Riemann solver `R` and relaxations `X` on a
 /// [`Grid2`], by dimensional splitting (model spec §7.4).
 ///
@@ -180,6 +202,15 @@ impl<S, L> Default for FrameMemos<S, L> {
 /// the same whichever thread runs it, so results are identical bit for bit for any
 /// number of threads. A step that produces a non-physical state returns an error naming
 /// the cell `(i, j)`, the time and the variable, and leaves the last good state in place.
+///
+/// **Distributed runs** ([`PlaneSimulation::new_distributed`], [`crate::parallel`]):
+/// each rank holds a slab of rows and runs this same driver on it, exchanging halo rows
+/// after every `y`-sweep; the time step is the minimum over all ranks, and an error on
+/// any rank is returned by all of them. The results are identical bit for bit to a
+/// single-rank run. Then [`PlaneSimulation::states`] and [`PlaneSimulation::profiles`]
+/// are the rank's own rows ([`PlaneSimulation::owned_rows`]); stepping,
+/// [`PlaneSimulation::new_distributed`], [`PlaneSimulation::totals`] and the
+/// checkpoints are collective: every rank must make the same calls.
 #[derive(Debug, Clone)]
 pub struct PlaneSimulation<T: Real, M: Model<T>, R, X> {
     model: M,
@@ -191,8 +222,13 @@ pub struct PlaneSimulation<T: Real, M: Model<T>, R, X> {
     cfl: T,
     splitting: Splitting,
     pool: Option<Arc<rayon::ThreadPool>>,
-    /// Cell-centre radii of an axisymmetric run, `None` for a planar one.
+    /// Cell-centre radii of the stored rows of an axisymmetric run, `None` for a planar
+    /// one.
     radii: Option<Vec<T>>,
+    /// Which rows of the grid are stored: all of them, or a slab and its halos.
+    layout: Layout,
+    /// The decomposition and this slab's neighbours, in a distributed run.
+    slab: Option<Slab>,
     /// Stored states, row-major, `x` fastest.
     states: Vec<M::State>,
     time: T,
@@ -231,6 +267,146 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
         settings: PlaneSettings<T>,
         states: Vec<M::State>,
     ) -> Result<Self> {
+        Self::build(model, riemann, relaxation, grid, settings, None, states)
+    }
+
+    /// This rank's part of a distributed run ([`crate::parallel`]) of the grid `grid`:
+    /// the rows [`Decomposition::owned`] of this rank, whose `states` it is given
+    /// (row-major, `x` fastest, `nx` times its number of rows). Collective: every rank
+    /// of the decomposition calls it, with the same grid and settings; all return the
+    /// same error if one fails.
+    ///
+    /// The boundary conditions act on the grid's sides only; a slab's side that borders
+    /// another slab takes its [`HALO`] rows from it. Periodic `y` boundaries are not
+    /// supported over more than one rank (periodic `x` ones are: rows are whole).
+    ///
+    /// # Errors
+    /// As [`PlaneSimulation::new`]; [`Error::InvalidParameter`] also if the
+    /// decomposition's rows do not add up to the grid's `ny` or if the `y` boundaries
+    /// are periodic with more than one rank.
+    pub fn new_distributed(
+        model: M,
+        riemann: R,
+        relaxation: X,
+        grid: Grid2<T>,
+        settings: PlaneSettings<T>,
+        decomposition: Decomposition,
+        states: Vec<M::State>,
+    ) -> Result<Self> {
+        Self::build(
+            model,
+            riemann,
+            relaxation,
+            grid,
+            settings,
+            Some(decomposition),
+            states,
+        )
+    }
+
+    /// [`PlaneSimulation::new`] (no decomposition) or
+    /// [`PlaneSimulation::new_distributed`].
+    fn build(
+        model: M,
+        riemann: R,
+        relaxation: X,
+        grid: Grid2<T>,
+        settings: PlaneSettings<T>,
+        decomposition: Option<Decomposition>,
+        states: Vec<M::State>,
+    ) -> Result<Self> {
+        let checked = Self::check(&grid, &settings, decomposition.as_ref(), states.len());
+        // Every rank learns of a failure on any rank before the collective calls below.
+        let checked = match &decomposition {
+            Some(d) => agree_on(d, checked, |_| 0),
+            None => checked,
+        };
+        let (cfl, radii, pool) = checked?;
+        let (nx, ny) = grid.cells();
+        let mut boundaries = settings.boundaries;
+        let (layout, slab) = match decomposition {
+            None => (
+                Layout {
+                    rows: ny,
+                    first: 0,
+                    owned: 0..ny,
+                },
+                None,
+            ),
+            Some(d) => {
+                let (rank, size) = (d.rank(), d.size());
+                let below = rank.checked_sub(1);
+                let above = (rank + 1 < size).then_some(rank + 1);
+                let owned = d.owned(rank);
+                let (lo, hi) = (
+                    HALO * usize::from(below.is_some()),
+                    HALO * usize::from(above.is_some()),
+                );
+                // Beyond a halo the line sweep needs ghosts of some kind; what they hold
+                // reaches the halo rows only, which the next exchange overwrites.
+                if below.is_some() {
+                    boundaries.y[0] = Boundary::Transmissive;
+                }
+                if above.is_some() {
+                    boundaries.y[1] = Boundary::Transmissive;
+                }
+                let layout = Layout {
+                    rows: lo + owned.len() + hi,
+                    first: owned.start - lo,
+                    owned: lo..lo + owned.len(),
+                };
+                let slab = Slab {
+                    decomposition: d,
+                    below,
+                    above,
+                };
+                (layout, Some(slab))
+            }
+        };
+        let radii = radii.map(|r| r[layout.first..layout.first + layout.rows].to_vec());
+        let mut stored = vec![M::State::zeros(); nx * layout.rows];
+        stored[nx * layout.owned.start..nx * layout.owned.end].copy_from_slice(&states);
+        let mut sim = PlaneSimulation {
+            model,
+            riemann,
+            relaxation,
+            grid,
+            boundaries,
+            reconstruction: settings.reconstruction,
+            cfl,
+            splitting: settings.splitting,
+            pool,
+            radii,
+            layout,
+            slab,
+            states: Vec::new(),
+            time: T::zero(),
+            steps: 0,
+            cache: None,
+            safety: Safety::default(),
+            recoveries: 0,
+            spare: Vec::new(),
+            memos: Default::default(),
+            frame: Vec::new(),
+            swept: Vec::new(),
+        };
+        sim.exchange_halos(&mut stored, Axis::X);
+        sim.states = stored;
+        let locals = sim.run_in_pool(|s| s.validate(&s.states, Axis::X, T::zero()));
+        let locals = sim.agree(Axis::X, locals)?;
+        sim.cache = Some((Axis::X, locals));
+        Ok(sim)
+    }
+
+    /// The checked CFL number, the radii of the whole grid and the thread pool of a new
+    /// simulation with `states` states on this rank.
+    #[allow(clippy::type_complexity)]
+    fn check(
+        grid: &Grid2<T>,
+        settings: &PlaneSettings<T>,
+        decomposition: Option<&Decomposition>,
+        states: usize,
+    ) -> Result<(T, Option<Vec<T>>, Option<Arc<rayon::ThreadPool>>)> {
         let cfl = check_cfl(settings.cfl)?;
         let (nx, ny) = grid.cells();
         for (name, n) in [("cells_x", nx), ("cells_y", ny)] {
@@ -241,12 +417,32 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
         let b = settings.boundaries;
         check_periodic_pair("boundary_x", b.x)?;
         check_periodic_pair("boundary_y", b.y)?;
-        let radii = axisymmetric::radii(settings.geometry, &grid, &b)?;
-        if states.len() != grid.len() {
+        let radii = axisymmetric::radii(settings.geometry, grid, &b)?;
+        let rows = match decomposition {
+            None => ny,
+            Some(d) => {
+                if d.total_rows() != ny {
+                    return Err(Error::invalid_parameter(
+                        "decomposition rows",
+                        format!("{:?}", d.rows()),
+                        format!("must add up to the grid's {ny} rows"),
+                    ));
+                }
+                if d.size() > 1 && b.y[0] == Boundary::Periodic {
+                    return Err(Error::invalid_parameter(
+                        "boundary_y",
+                        "Periodic/Periodic",
+                        "periodic y boundaries are not supported over more than one rank",
+                    ));
+                }
+                d.owned(d.rank()).len()
+            }
+        };
+        if states != nx * rows {
             return Err(Error::invalid_parameter(
                 "states",
-                states.len(),
-                format!("must hold one state per cell ({nx} x {ny})"),
+                states,
+                format!("must hold one state per cell ({nx} x {rows})"),
             ));
         }
         let pool = match settings.threads {
@@ -261,31 +457,7 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
                     .map_err(|e| Error::invalid_parameter("threads", n, e.to_string()))?,
             )),
         };
-        let mut sim = PlaneSimulation {
-            model,
-            riemann,
-            relaxation,
-            grid,
-            boundaries: b,
-            reconstruction: settings.reconstruction,
-            cfl,
-            splitting: settings.splitting,
-            pool,
-            radii,
-            states,
-            time: T::zero(),
-            steps: 0,
-            cache: None,
-            safety: Safety::default(),
-            recoveries: 0,
-            spare: Vec::new(),
-            memos: Default::default(),
-            frame: Vec::new(),
-            swept: Vec::new(),
-        };
-        let locals = sim.run_in_pool(|s| s.validate(&s.states, Axis::X, T::zero()))?;
-        sim.cache = Some((Axis::X, locals));
-        Ok(sim)
+        Ok((cfl, radii, pool))
     }
 
     /// The model.
@@ -311,20 +483,37 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
         self.safety = safety;
     }
 
-    /// The stored states, row-major with `x` fastest.
+    /// The states of this rank's rows ([`PlaneSimulation::owned_rows`]: the whole grid
+    /// unless distributed), row-major with `x` fastest.
     pub fn states(&self) -> &[M::State] {
-        &self.states
+        &self.states[self.owned_cells()]
     }
 
-    /// Mutable access to the stored states; they are validated again at the next step.
+    /// Mutable access to the states of [`PlaneSimulation::states`]; they are validated
+    /// again at the next step (in a distributed run, after a halo exchange on every
+    /// rank).
     pub fn states_mut(&mut self) -> &mut [M::State] {
         self.cache = None;
-        &mut self.states
+        let cells = self.owned_cells();
+        &mut self.states[cells]
     }
 
-    /// Named mixture values of every cell (row-major), in the `x`-frame: `u`, `v` are the
-    /// `x`, `y` velocities, `sigma11 = sigma_xx`, `sigma12 = sigma_xy`; the second entry
-    /// of each pair is `sigma_yy` (Pa).
+    /// The grid rows `j` whose states this rank holds: all of them, or in a distributed
+    /// run the rank's slab.
+    pub fn owned_rows(&self) -> Range<usize> {
+        let Layout { first, owned, .. } = &self.layout;
+        first + owned.start..first + owned.end
+    }
+
+    /// The indices of the owned cells in the stored states.
+    fn owned_cells(&self) -> Range<usize> {
+        let nx = self.grid.x.cells();
+        nx * self.layout.owned.start..nx * self.layout.owned.end
+    }
+
+    /// Named mixture values of every cell of [`PlaneSimulation::states`] (row-major), in
+    /// the `x`-frame: `u`, `v` are the `x`, `y` velocities, `sigma11 = sigma_xx`,
+    /// `sigma12 = sigma_xy`; the second entry of each pair is `sigma_yy` (Pa).
     ///
     /// # Errors
     /// [`Error::NonPhysicalState`] if a state was made invalid through
@@ -332,7 +521,7 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
     pub fn profiles(&self) -> Result<Vec<(Profile<T>, T)>> {
         let model = &self.model;
         self.run_in_pool(|s| {
-            s.states
+            s.states[s.owned_cells()]
                 .par_iter()
                 .map(|st| {
                     let local = |st: &M::State| model.local_of_state(st);
@@ -349,24 +538,39 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
     /// of the conserved components and the integrals of the others. Planar: the volume is
     /// `dx dy` (totals per unit length in `z`); axisymmetric: `2 pi r_j dx dr` (the whole
     /// body of revolution). The sum runs in cell order, so it does not depend on the
-    /// number of threads.
+    /// number of threads. In a distributed run it is collective and sums the ranks'
+    /// sums in rank order (equal to the single-rank totals to round-off only).
     pub fn totals(&self) -> M::State {
-        match &self.radii {
-            None => {
-                self.states
-                    .iter()
-                    .fold(M::State::zeros(), |acc, s| acc + *s)
-                    * self.grid.cell_area()
-            }
+        let owned = &self.states[self.owned_cells()];
+        let (sum, volume) = match &self.radii {
+            None => (
+                owned.iter().fold(M::State::zeros(), |acc, s| acc + *s),
+                self.grid.cell_area(),
+            ),
             Some(radii) => {
                 let nx = self.grid.x.cells();
-                self.states
+                let radii = &radii[self.layout.owned.clone()];
+                let sum = owned
                     .iter()
                     .enumerate()
-                    .fold(M::State::zeros(), |acc, (c, s)| acc + *s * radii[c / nx])
-                    * (T::lit(2.0 * std::f64::consts::PI) * self.grid.cell_area())
+                    .fold(M::State::zeros(), |acc, (c, s)| acc + *s * radii[c / nx]);
+                (
+                    sum,
+                    T::lit(2.0 * std::f64::consts::PI) * self.grid.cell_area(),
+                )
             }
-        }
+        };
+        let sum = match &self.slab {
+            None => sum,
+            Some(slab) => {
+                let mine = f64_bytes(&to_values(&[sum]));
+                let all = slab.decomposition.communicator().all_gather(&mine);
+                all.iter()
+                    .flat_map(|b| from_values::<T, M::State>(&bytes_f64(b)))
+                    .fold(M::State::zeros(), |acc, s| acc + s)
+            }
+        };
+        sum * volume
     }
 
     /// Saves the states, time and step count to a checkpoint at `path`, with the text
@@ -377,17 +581,30 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
     /// [`Error::Io`] if the file cannot be written (nothing is left behind);
     /// [`Error::InvalidParameter`] if `path` names no file.
     pub fn save_checkpoint(&self, path: &Path, scene: Option<&str>) -> Result<()> {
-        checkpoint::write(
-            path,
-            &Saved {
-                names: M::STATE_NAMES,
-                grid: &[Extent::of(&self.grid.x), Extent::of(&self.grid.y)],
-                time: self.time,
-                steps: self.steps,
-                scene,
-                states: &self.states,
-            },
-        )
+        let write = |states: &[M::State]| {
+            checkpoint::write(
+                path,
+                &Saved {
+                    names: M::STATE_NAMES,
+                    grid: &[Extent::of(&self.grid.x), Extent::of(&self.grid.y)],
+                    time: self.time,
+                    steps: self.steps,
+                    scene,
+                    states,
+                },
+            )
+        };
+        let Some(slab) = &self.slab else {
+            return write(&self.states);
+        };
+        // Rank 0 writes the whole grid, gathered: the file is the single-rank one.
+        let d = &slab.decomposition;
+        let gathered = d.communicator().gather(&to_values(self.states()));
+        let written = match gathered {
+            Some(values) => write(&from_values::<T, M::State>(&values)),
+            None => Ok(()),
+        };
+        agree_on(d, written, |_| 0)
     }
 
     /// Restores the states, time and step count of a checkpoint written by
@@ -396,7 +613,9 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
     /// model's state components and the grid are checked; the settings cannot be): the
     /// run then goes on exactly, bit for bit, as the saved one would have, the
     /// alternating splitting resuming with the sweep order of the restored step count.
-    /// On error the simulation is left as it was.
+    /// On error the simulation is left as it was. In a distributed run it is collective:
+    /// rank 0 reads the file and sends each rank its rows, so a checkpoint restores on
+    /// any number of ranks, whichever number saved it.
     ///
     /// # Errors
     /// [`Error::Io`] if the file cannot be read; [`Error::Checkpoint`] if it is not a
@@ -404,19 +623,74 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
     /// another model or grid, or holds a non-finite time or a non-physical state (named
     /// with its cell `(i, j)`).
     pub fn restore_checkpoint(&mut self, path: &Path) -> Result<Option<String>> {
-        let contents = checkpoint::read(path)?;
         let grid = [Extent::of(&self.grid.x), Extent::of(&self.grid.y)];
-        let restored = contents.restore::<T, M::State>(M::STATE_NAMES, &grid)?;
+        let read = || -> Result<Restored<T, M::State>> {
+            checkpoint::read(path)?.restore::<T, M::State>(M::STATE_NAMES, &grid)
+        };
+        let restored = match &self.slab {
+            None => read()?,
+            Some(slab) => self.scatter_checkpoint(slab, read)?,
+        };
         let first = self.first_axis(restored.steps);
         let (states, time) = (&restored.states, restored.time);
+        let locals = self.run_in_pool(|s| s.validate_in(states, first, time));
         let locals = self
-            .run_in_pool(|s| s.validate_in(states, first, time))
-            .map_err(|e| contents.invalid_state(e))?;
+            .agree(first, locals)
+            .map_err(|e| checkpoint::invalid_state(path, e))?;
         self.states = restored.states;
         self.time = restored.time;
         self.steps = restored.steps;
         self.cache = Some((first, locals));
         Ok(restored.scene)
+    }
+
+    /// The checkpoint `read` on rank 0 (every rank returning its error, if any), with
+    /// this rank's rows as its stored states, halos exchanged.
+    fn scatter_checkpoint(
+        &self,
+        slab: &Slab,
+        read: impl FnOnce() -> Result<Restored<T, M::State>>,
+    ) -> Result<Restored<T, M::State>> {
+        let d = &slab.decomposition;
+        let comm = d.communicator();
+        let restored = match comm.rank() {
+            0 => Some(read()),
+            _ => None,
+        };
+        let read = restored.transpose();
+        let restored = agree_on(d, read, |_| 0)?;
+        // Rank 0's time, step count and scene, to every rank.
+        let header = match &restored {
+            Some(r) => {
+                let mut h = r.time.to_f64_lossy().to_le_bytes().to_vec();
+                h.extend_from_slice(&(r.steps as u64).to_le_bytes());
+                h.extend_from_slice(r.scene.as_deref().unwrap_or("").as_bytes());
+                h
+            }
+            None => Vec::new(),
+        };
+        let header = comm.all_gather(&header).swap_remove(0);
+        let word = |k: usize| {
+            let mut w = [0; 8];
+            w.copy_from_slice(&header[8 * k..8 * k + 8]);
+            w
+        };
+        let time = T::lit(f64::from_le_bytes(word(0)));
+        let steps = u64::from_le_bytes(word(1)) as usize;
+        let scene = String::from_utf8_lossy(&header[16..]).into_owned();
+        let nx = self.grid.x.cells();
+        let counts: Vec<usize> = d.rows().iter().map(|n| n * nx * M::State::LEN).collect();
+        let all = restored.map(|r| to_values(&r.states));
+        let mine = from_values::<T, M::State>(&comm.scatter(all.as_deref(), &counts));
+        let mut states = vec![M::State::zeros(); nx * self.layout.rows];
+        states[self.owned_cells()].copy_from_slice(&mine);
+        self.exchange_halos(&mut states, Axis::X);
+        Ok(Restored {
+            time,
+            steps,
+            states,
+            scene: (!scene.is_empty()).then_some(scene),
+        })
     }
 
     /// The frame of the first sweep of step number `steps` (from 0).
@@ -461,9 +735,24 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
 
     fn advance_in_pool(&mut self, t_stop: T) -> Result<T> {
         let first = self.first_axis(self.steps);
+        if let Some(slab) = &self.slab {
+            // States changed through `states_mut` on some rank: every rank refreshes its
+            // halos and validates again.
+            let stale = [u8::from(self.cache.is_none())];
+            let all = slab.decomposition.communicator().all_gather(&stale);
+            if all.iter().any(|b| b.first() == Some(&1)) {
+                self.cache = None;
+                let mut states = std::mem::take(&mut self.states);
+                self.exchange_halos(&mut states, Axis::X);
+                self.states = states;
+            }
+        }
         let locals = match self.cache.take() {
             Some((axis, l)) if axis == first => l,
-            _ => self.validate_in(&self.states, first, self.time)?,
+            _ => {
+                let locals = self.validate_in(&self.states, first, self.time);
+                self.agree(first, locals)?
+            }
         };
         let dt = match self.time_step(first, &locals, t_stop - self.time) {
             Ok(dt) => dt,
@@ -557,7 +846,8 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
     ) -> Result<(Axis, Vec<M::Local>)> {
         let mut frame_y = Vec::new();
         self.transform(&self.states, Axis::X, &mut frame_y);
-        let locals_y = self.validate(&frame_y, Axis::Y, self.time)?;
+        let locals_y = self.validate(&frame_y, Axis::Y, self.time);
+        let locals_y = self.agree(Axis::Y, locals_y)?;
         // x then y: the result is held in the y frame; y then x: in the x frame.
         let (mut xy, mut yx) = (Vec::new(), Vec::new());
         let mut spare = std::mem::take(&mut self.spare);
@@ -621,7 +911,8 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
         swept.extend_from_slice(input);
         self.sweep_lines(first, input, locals, swept, dt);
         self.transform(swept, first, out);
-        let mid = self.validate_repairing(out, second, t_new, converted, locals[0])?;
+        let mid = self.validate_repairing(out, second, t_new, converted, locals[0]);
+        let mid = self.agree(second, mid)?;
         swept.clear();
         swept.extend_from_slice(out);
         self.sweep_lines(second, swept, &mid, out, dt);
@@ -663,12 +954,11 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
                 .filter_map(|(k, line)| relax(&num, line, dt).err().map(|(c, e)| (k, c, e)))
                 .min_by_key(|(k, c, _)| (*k, *c))
         };
-        if let Some((k, c, e)) = failure {
-            return Err(e
-                .at_cell(&self.cell(axis, k, c))
-                .at_time(t_new.to_f64_lossy())
-                .into());
-        }
+        let failure = match failure {
+            Some((k, c, e)) => Err(self.locate(e, axis, k, c).at_time(t_new.to_f64_lossy())),
+            None => Ok(()),
+        };
+        self.agree(axis, failure.map_err(Error::from))?;
         let model = &self.model;
         let (inputs, results) = memos
             .converted
@@ -677,7 +967,8 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
             .par_iter()
             .zip(inputs.par_iter_mut().zip(results.par_iter_mut()))
             .map(|(s, last)| recall(s, last, |s| model.local_of_state(s)).ok());
-        collect_all(items).ok_or_else(|| self.first_error(states, axis, t_new))
+        let locals = collect_all(items).ok_or_else(|| self.first_error(states, axis, t_new));
+        self.agree(axis, locals)
     }
 
     fn numerics(&self) -> Numerics<'_, M, R, X> {
@@ -689,20 +980,95 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
         }
     }
 
-    /// Number of lines and cells per line of a frame.
+    /// Number of lines and cells per line of a frame, in the stored rows.
     fn lines(&self, axis: Axis) -> (usize, usize) {
-        let (nx, ny) = self.grid.cells();
+        let (nx, ny) = (self.grid.x.cells(), self.layout.rows);
         match axis {
             Axis::X => (ny, nx),
             Axis::Y => (nx, ny),
         }
     }
 
-    /// The grid cell `(i, j)` of cell `c` of line `k` in a frame.
+    /// The grid cell `(i, j)` of cell `c` of line `k` of the stored rows in a frame.
     fn cell(&self, axis: Axis, k: usize, c: usize) -> [usize; 2] {
+        let first = self.layout.first;
         match axis {
-            Axis::X => [c, k],
-            Axis::Y => [k, c],
+            Axis::X => [c, k + first],
+            Axis::Y => [k, c + first],
+        }
+    }
+
+    /// `e` located at cell `c` of line `k` of the stored rows in a frame, and in a
+    /// distributed run at the rank that owns it.
+    fn locate(&self, e: StateError, axis: Axis, k: usize, c: usize) -> StateError {
+        let cell = self.cell(axis, k, c);
+        let e = e.at_cell(&cell);
+        match &self.slab {
+            Some(slab) => e.at_rank(slab.decomposition.owner(cell[1])),
+            None => e,
+        }
+    }
+
+    /// In a distributed run, the outcome every rank returns: the error of the cell that
+    /// comes first in the sweep order of frame `axis` over the whole grid, whichever
+    /// rank found it (the error a single-rank run returns), or `result` if no rank
+    /// failed. Collective. A serial run returns `result`.
+    fn agree<V>(&self, axis: Axis, result: Result<V>) -> Result<V> {
+        let Some(slab) = &self.slab else {
+            return result;
+        };
+        let (nx, ny) = self.grid.cells();
+        agree_on(&slab.decomposition, result, |e| match e {
+            Error::NonPhysicalState(StateError {
+                cell: Some(cell), ..
+            }) => match (axis, cell.as_slice()) {
+                (Axis::X, &[i, j]) => (j * nx + i) as u64,
+                (Axis::Y, &[i, j]) => (i * ny + j) as u64,
+                _ => u64::MAX,
+            },
+            _ => u64::MAX,
+        })
+    }
+
+    /// `states` (held in frame `axis`) with the halo rows received from the
+    /// neighbouring slabs; nothing in a serial run. Collective.
+    fn exchange_halos(&self, states: &mut [M::State], axis: Axis) {
+        let Some(slab) = &self.slab else {
+            return;
+        };
+        let (nx, rows) = (self.grid.x.cells(), self.layout.rows);
+        let index = |i: usize, r: usize| match axis {
+            Axis::X => i + nx * r,
+            Axis::Y => r + rows * i,
+        };
+        let cells =
+            |range: Range<usize>| range.flat_map(move |r| (0..nx).map(move |i| index(i, r)));
+        let owned = self.layout.owned.clone();
+        let pack = |range: Range<usize>| to_values(cells(range).map(|c| &states[c]));
+        let len = HALO * nx * M::State::LEN;
+        let mut below = slab
+            .below
+            .map(|rank| (rank, pack(owned.start..owned.start + HALO), vec![0.0; len]));
+        let mut above = slab
+            .above
+            .map(|rank| (rank, pack(owned.end - HALO..owned.end), vec![0.0; len]));
+        fn neighbour(n: &mut Option<(usize, Vec<f64>, Vec<f64>)>) -> Option<Neighbour<'_>> {
+            n.as_mut().map(|(rank, send, receive)| Neighbour {
+                rank: *rank,
+                send,
+                receive,
+            })
+        }
+        slab.decomposition
+            .communicator()
+            .exchange(neighbour(&mut below), neighbour(&mut above));
+        for (n, range) in [(below, 0..owned.start), (above, owned.end..rows)] {
+            if let Some((_, _, received)) = n {
+                let states_in = from_values::<T, M::State>(&received);
+                for (c, s) in cells(range).zip(states_in) {
+                    states[c] = s;
+                }
+            }
         }
     }
 
@@ -751,6 +1117,12 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
                 }
                 o.copy_from_slice(&line.next);
             });
+        // The ends of the radial lines of a slab are halo cells of wrong states now: the
+        // neighbours' own rows replace them. (An `x`-sweep computes the halo rows as
+        // their owners do: its lines are whole rows.)
+        if axis == Axis::Y {
+            self.exchange_halos(out, axis);
+        }
     }
 
     /// The states after the first sweep, validated; a state whose phase data are not
@@ -810,7 +1182,7 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
                 model
                     .local_of_state(s)
                     .err()
-                    .map(|e| e.at_cell(&self.cell(axis, c / len, c % len)))
+                    .map(|e| self.locate(e, axis, c / len, c % len))
             })
             .unwrap_or_else(|| StateError::new("state", f64::NAN, "invalid"))
             .at_time(time.to_f64_lossy())
@@ -829,6 +1201,23 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
                 || (T::zero(), T::zero()),
                 |a, b| (a.0.max(b.0), a.1.max(b.1)),
             );
+        // The largest speeds of all ranks (a maximum is exact in any order).
+        let (normal, tangential) = match &self.slab {
+            None => (normal, tangential),
+            Some(slab) => {
+                let mine = [normal, tangential].map(|v| v.to_f64_lossy());
+                let all = slab
+                    .decomposition
+                    .communicator()
+                    .all_gather(&f64_bytes(&mine));
+                all.iter()
+                    .map(|b| bytes_f64(b))
+                    .filter(|v| v.len() == 2)
+                    .fold((T::zero(), T::zero()), |a, v| {
+                        (a.0.max(T::lit(v[0])), a.1.max(T::lit(v[1])))
+                    })
+            }
+        };
         let (sx, sy) = match axis {
             Axis::X => (normal, tangential),
             Axis::Y => (tangential, normal),
@@ -887,4 +1276,53 @@ fn collect_all<L: Copy + Send, I: IndexedParallelIterator<Item = Option<L>>>(
         return None;
     }
     out.into_iter().collect()
+}
+
+/// The failure every rank of `d` returns, or `result` if none failed: the error with
+/// the smallest `key` (then the lowest rank) of those the ranks found. Collective.
+fn agree_on<V>(d: &Decomposition, result: Result<V>, key: impl Fn(&Error) -> u64) -> Result<V> {
+    let local = result.as_ref().err().map(|e| (key(e), e));
+    match wire::agree(d.communicator(), local) {
+        Some(e) => Err(e),
+        None => result,
+    }
+}
+
+/// The components of `states`, in order, as `f64` (exact for `f32` and `f64`).
+fn to_values<'a, T: Real, S: Vector<T> + 'a>(states: impl IntoIterator<Item = &'a S>) -> Vec<f64> {
+    states
+        .into_iter()
+        .flat_map(|s| (0..S::LEN).map(|k| s[k].to_f64_lossy()))
+        .collect()
+}
+
+/// The states whose components [`to_values`] gave.
+fn from_values<T: Real, S: Vector<T>>(values: &[f64]) -> Vec<S> {
+    values
+        .chunks_exact(S::LEN)
+        .map(|v| {
+            let mut s = S::zeros();
+            for (k, &x) in v.iter().enumerate() {
+                s[k] = T::lit(x);
+            }
+            s
+        })
+        .collect()
+}
+
+/// Little-endian bytes of `values`.
+fn f64_bytes(values: &[f64]) -> Vec<u8> {
+    values.iter().flat_map(|v| v.to_le_bytes()).collect()
+}
+
+/// The values [`f64_bytes`] gave.
+fn bytes_f64(bytes: &[u8]) -> Vec<f64> {
+    bytes
+        .chunks_exact(8)
+        .map(|b| {
+            let mut a = [0; 8];
+            a.copy_from_slice(b);
+            f64::from_le_bytes(a)
+        })
+        .collect()
 }

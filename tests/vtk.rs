@@ -2,7 +2,9 @@
 //! rejected input and atomic writes.
 
 use solidfluid::Error;
-use solidfluid::output::{Field, ImageGrid, PvdSeries, write_vti, write_vti_fields};
+use solidfluid::output::{
+    Field, ImageGrid, PvdSeries, write_pvti, write_vti, write_vti_fields, write_vti_piece,
+};
 use std::path::{Path, PathBuf};
 
 /// A fresh directory for one test.
@@ -384,5 +386,97 @@ fn writes_are_atomic_and_leave_no_temporary_file() {
     series.write().expect("pvd");
     series.write().expect("pvd again");
     assert_eq!(listing(&dir), ["f.vti", "run.pvd"]);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// Pieces of a distributed run: each holds its rows' values with its extent in the whole
+/// grid, and together they are the whole image's arrays; the `.pvti` lists them with
+/// relative paths.
+#[test]
+fn pieces_and_their_parallel_index_make_the_whole_image() {
+    let dir = temp_dir("pieces");
+    let grid = ImageGrid::new([0.0, -1.0], [0.1, 0.2], [4, 5]).expect("grid");
+    let rho: Vec<f64> = (0..20).map(|c| c as f64 * 1.5).collect();
+    let vel: Vec<[f64; 2]> = (0..20).map(|c| [c as f64, -(c as f64)]).collect();
+    let whole = dir.join("whole.vti");
+    let fields = |r: std::ops::Range<usize>| {
+        let cells = 4 * r.start..4 * r.end;
+        (rho[cells.clone()].to_vec(), vel[cells].to_vec())
+    };
+    write_vti_fields(
+        &whole,
+        &grid,
+        Some(2e-6),
+        &[
+            ("rho", Field::Scalar(&rho)),
+            ("velocity", Field::Vector(&vel)),
+        ],
+    )
+    .expect("whole");
+    let whole = read_vti(&whole);
+    let pieces = [(0..2, dir.join("p0.vti")), (2..5, dir.join("p1.vti"))];
+    let mut joined: Vec<f64> = Vec::new();
+    let mut joined_vel: Vec<f64> = Vec::new();
+    for (rows, path) in &pieces {
+        let (r, v) = fields(rows.clone());
+        let f = [("rho", Field::Scalar(&r)), ("velocity", Field::Vector(&v))];
+        write_vti_piece(path, &grid, rows.clone(), Some(2e-6), &f).expect("piece");
+        let piece = read_vti(path);
+        assert_eq!(
+            attr(piece.element("ImageData"), "WholeExtent"),
+            Some("0 4 0 5 0 0")
+        );
+        let extent = format!("0 4 {} {} 0 0", rows.start, rows.end);
+        assert_eq!(
+            attr(piece.element("Piece"), "Extent"),
+            Some(extent.as_str())
+        );
+        assert_eq!(
+            attr(piece.element("ImageData"), "Origin"),
+            Some("0.0 -1.0 0")
+        );
+        joined.extend(&piece.array("rho").values);
+        joined_vel.extend(&piece.array("velocity").values);
+    }
+    assert_eq!(bits(&joined), bits(&whole.array("rho").values));
+    assert_eq!(bits(&joined_vel), bits(&whole.array("velocity").values));
+
+    let (r, v) = fields(0..2);
+    let f = [("rho", Field::Scalar(&r)), ("velocity", Field::Vector(&v))];
+    let index = dir.join("fields.pvti");
+    write_pvti(&index, &grid, &pieces, &f).expect("index");
+    let text = std::fs::read_to_string(&index).expect("read the index");
+    assert!(text.contains("<VTKFile type=\"PImageData\""), "{text}");
+    assert!(text.contains("WholeExtent=\"0 4 0 5 0 0\""), "{text}");
+    assert!(text.contains("<PDataArray type=\"Float64\" Name=\"rho\" NumberOfComponents=\"1\"/>"));
+    assert!(text.contains("Name=\"velocity\" NumberOfComponents=\"3\""));
+    assert!(
+        text.contains("<Piece Extent=\"0 4 0 2 0 0\" Source=\"p0.vti\"/>"),
+        "{text}"
+    );
+    assert!(
+        text.contains("<Piece Extent=\"0 4 2 5 0 0\" Source=\"p1.vti\"/>"),
+        "{text}"
+    );
+
+    // Rows outside the grid, wrong lengths and an empty index are rejected.
+    let bad = dir.join("bad.vti");
+    assert_eq!(
+        parameter(write_vti_piece(&bad, &grid, 4..6, None, &f).unwrap_err()),
+        "rows"
+    );
+    assert_eq!(
+        parameter(write_vti_piece(&bad, &grid, 3..3, None, &f).unwrap_err()),
+        "rows"
+    );
+    assert_eq!(
+        parameter(write_vti_piece(&bad, &grid, 0..3, None, &f).unwrap_err()),
+        "fields[\"rho\"]"
+    );
+    assert_eq!(
+        parameter(write_pvti(&index, &grid, &[], &f).unwrap_err()),
+        "pieces"
+    );
+    assert!(!bad.exists());
     std::fs::remove_dir_all(&dir).ok();
 }

@@ -3,12 +3,15 @@
 //! - [`write_profile_csv`]: one profile per file, columns [`PROFILE_COLUMNS`]
 //!   (PNG figures of profiles are in `plot`, feature `plot`);
 //! - [`vtk`]: cell-centred fields on a uniform 2D grid as VTK XML ImageData (`.vti`)
-//!   files and a `.pvd` collection for a time series, for ParaView;
+//!   files and a `.pvd` collection for a time series, for ParaView; the pieces of a
+//!   distributed run ([`write_vti_piece`]) and their parallel index ([`write_pvti`]);
 //!   re-exported here as [`write_vti`], [`ImageGrid`], [`PvdSeries`], ...
 
 pub mod vtk;
 
-pub use vtk::{Field, ImageGrid, PvdSeries, write_vti, write_vti_fields};
+pub use vtk::{
+    Field, ImageGrid, PvdSeries, write_pvti, write_vti, write_vti_fields, write_vti_piece,
+};
 
 use crate::model::Profile;
 use crate::{Real, Result};

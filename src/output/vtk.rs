@@ -54,6 +54,7 @@ use crate::{Error, Result};
 use std::fmt::Write as _;
 use std::fs::File;
 use std::io::{BufWriter, Write};
+use std::ops::Range;
 use std::path::{Component, Path, PathBuf};
 
 /// A uniform 2D grid of cells for [`write_vti`], in metres.
@@ -195,12 +196,116 @@ pub fn write_vti_fields(
     time: Option<f64>,
     fields: &[(&str, Field<'_>)],
 ) -> Result<()> {
-    grid.validate()?;
-    if let Some(t) = time.filter(|t| !t.is_finite()) {
-        return Err(Error::invalid_parameter("time", t, "must be finite (s)"));
+    write_image(path, grid, 0..grid.cells[1], time, fields)
+}
+
+/// The rows `rows` (`j0..j1`) of the grid `whole` as one piece of a parallel dataset
+/// (each rank of a distributed run writes its own rows): a `.vti` file as
+/// [`write_vti_fields`] writes, with the whole grid's `WholeExtent` and origin and the
+/// `Piece Extent` `0 nx j0 j1 0 0`. The fields hold one value per cell of these rows, at
+/// index `i + nx (j - j0)`. [`write_pvti`] writes the index that ParaView opens as one
+/// dataset.
+///
+/// # Errors
+/// As [`write_vti`], the field lengths counted in the piece; [`Error::InvalidParameter`]
+/// if `rows` is empty or reaches beyond the grid.
+pub fn write_vti_piece(
+    path: &Path,
+    whole: &ImageGrid,
+    rows: Range<usize>,
+    time: Option<f64>,
+    fields: &[(&str, Field<'_>)],
+) -> Result<()> {
+    check_rows(whole, &rows)?;
+    write_image(path, whole, rows, time, fields)
+}
+
+/// A parallel ImageData index (`.pvti`) of the pieces `(rows, file)` of the grid
+/// `whole` written by [`write_vti_piece`]: ParaView opens it as one dataset. The files
+/// are stored relative to the index's directory (as [`PvdSeries`] stores its snapshots);
+/// `fields` are those of any piece (their names and numbers of components are listed;
+/// their values are not read). A `.pvd` series can list `.pvti` files as it lists `.vti`
+/// ones.
+///
+/// # Errors
+/// [`Error::InvalidParameter`] for an invalid grid, no piece, a piece whose rows are
+/// empty or beyond the grid, a file path that is not UTF-8, or a field name as
+/// [`write_vti`] rejects; [`Error::Io`] if the file cannot be written.
+pub fn write_pvti(
+    path: &Path,
+    whole: &ImageGrid,
+    pieces: &[(Range<usize>, PathBuf)],
+    fields: &[(&str, Field<'_>)],
+) -> Result<()> {
+    whole.validate()?;
+    if pieces.is_empty() {
+        return Err(Error::invalid_parameter(
+            "pieces",
+            "none",
+            "a parallel index needs at least one piece",
+        ));
     }
-    let n = grid.cell_count();
-    for (k, (name, field)) in fields.iter().enumerate() {
+    check_fields(fields)?;
+    let [nx, ny] = whole.cells;
+    let [x0, y0] = whole.origin;
+    let [dx, dy] = whole.spacing;
+    let mut xml = String::from(
+        "<?xml version=\"1.0\"?>\n\
+         <VTKFile type=\"PImageData\" version=\"1.0\" byte_order=\"LittleEndian\" \
+         header_type=\"UInt64\">\n",
+    );
+    let _ = writeln!(
+        xml,
+        "  <PImageData WholeExtent=\"0 {nx} 0 {ny} 0 0\" GhostLevel=\"0\" \
+         Origin=\"{x0:?} {y0:?} 0\" Spacing=\"{dx:?} {dy:?} {dx:?}\">"
+    );
+    xml.push_str("    <PCellData");
+    xml.push_str(&data_attributes(fields));
+    xml.push_str(">\n");
+    for (name, field) in fields {
+        let _ = writeln!(
+            xml,
+            "      <PDataArray type=\"Float64\" Name=\"{name}\" NumberOfComponents=\"{}\"/>",
+            field.components()
+        );
+    }
+    xml.push_str("    </PCellData>\n");
+    let dir = path.parent().unwrap_or(Path::new(""));
+    for (rows, file) in pieces {
+        check_rows(whole, rows)?;
+        let source = path_text(&relative_to(dir, file)).ok_or_else(|| {
+            Error::invalid_parameter("piece file", file.display(), "must be valid UTF-8")
+        })?;
+        let _ = writeln!(
+            xml,
+            "    <Piece Extent=\"0 {nx} {} {} 0 0\" Source=\"{}\"/>",
+            rows.start,
+            rows.end,
+            xml_escape(&source)
+        );
+    }
+    xml.push_str("  </PImageData>\n</VTKFile>\n");
+    write_atomically(path, |out| Ok(out.write_all(xml.as_bytes())?))
+}
+
+/// `rows` must be a non-empty range of the grid's rows.
+fn check_rows(grid: &ImageGrid, rows: &Range<usize>) -> Result<()> {
+    if rows.is_empty() || rows.end > grid.cells[1] {
+        return Err(Error::invalid_parameter(
+            "rows",
+            format!("{rows:?}"),
+            format!(
+                "must be a non-empty range of the grid's {} rows",
+                grid.cells[1]
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// Field names must be valid and unique.
+fn check_fields(fields: &[(&str, Field<'_>)]) -> Result<()> {
+    for (k, (name, _)) in fields.iter().enumerate() {
         check_name(name)?;
         if fields[..k].iter().any(|(other, _)| other == name) {
             return Err(Error::invalid_parameter(
@@ -209,13 +314,46 @@ pub fn write_vti_fields(
                 "appears twice; field names must be unique",
             ));
         }
+    }
+    Ok(())
+}
+
+/// The `Scalars` and `Vectors` attributes naming the first scalar and vector fields.
+fn data_attributes(fields: &[(&str, Field<'_>)]) -> String {
+    let first = |comps: usize| fields.iter().find(|(_, f)| f.components() == comps);
+    let mut attributes = String::new();
+    if let Some((name, _)) = first(1) {
+        let _ = write!(attributes, " Scalars=\"{name}\"");
+    }
+    if let Some((name, _)) = first(3) {
+        let _ = write!(attributes, " Vectors=\"{name}\"");
+    }
+    attributes
+}
+
+/// The rows `rows` of `grid` as a `.vti` file (all of them: a whole image).
+fn write_image(
+    path: &Path,
+    grid: &ImageGrid,
+    rows: Range<usize>,
+    time: Option<f64>,
+    fields: &[(&str, Field<'_>)],
+) -> Result<()> {
+    grid.validate()?;
+    if let Some(t) = time.filter(|t| !t.is_finite()) {
+        return Err(Error::invalid_parameter("time", t, "must be finite (s)"));
+    }
+    check_fields(fields)?;
+    let n = grid.cells[0] * rows.len();
+    for (name, field) in fields {
         if field.len() != n {
             return Err(Error::invalid_parameter(
                 format!("fields[{name:?}]"),
                 format!("{} values", field.len()),
                 format!(
                     "needs one value per cell: nx ny = {} × {} = {n} (index i + nx j)",
-                    grid.cells[0], grid.cells[1]
+                    grid.cells[0],
+                    rows.len()
                 ),
             ));
         }
@@ -223,6 +361,7 @@ pub fn write_vti_fields(
 
     let [nx, ny] = grid.cells;
     let extent = format!("0 {nx} 0 {ny} 0 0");
+    let piece = format!("0 {nx} {} {} 0 0", rows.start, rows.end);
     // Offsets count from the byte after `_`: each array is a UInt64 byte count, then data.
     let mut offset: u64 = 0;
     let mut array = |name: &str, comps: usize, tuples: usize, indent: &str| {
@@ -251,15 +390,9 @@ pub fn write_vti_fields(
         xml.push_str(&array("TIME", 1, 1, "      "));
         xml.push_str("    </FieldData>\n");
     }
-    let _ = writeln!(xml, "    <Piece Extent=\"{extent}\">");
+    let _ = writeln!(xml, "    <Piece Extent=\"{piece}\">");
     xml.push_str("      <CellData");
-    let first = |comps: usize| fields.iter().find(|(_, f)| f.components() == comps);
-    if let Some((name, _)) = first(1) {
-        let _ = write!(xml, " Scalars=\"{name}\"");
-    }
-    if let Some((name, _)) = first(3) {
-        let _ = write!(xml, " Vectors=\"{name}\"");
-    }
+    xml.push_str(&data_attributes(fields));
     xml.push_str(">\n");
     for (name, field) in fields {
         xml.push_str(&array(name, field.components(), n, "        "));

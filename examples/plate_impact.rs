@@ -20,44 +20,26 @@
 //! the projectile's momentum
 //! that the material right of the initial contact plane carries, and the run's cost.
 //!
-//! Layout (spec §8.2; the paper gives no coordinates): plate `x` in [0.30, 0.40] m,
-//! `y` in [0.10, 0.60] m; projectile `x` in [0.199, 0.299] m, `y` in [0.30, 0.40] m.
-//! Copper: stiffened gas `gamma = 4.22`, `p_inf = 34.2 GPa`, `rho0 = 8900 kg/m3`,
-//! `mu = 43.3 GPa`, von Mises `sigma_Y = 600 MPa` (instantaneous plastic relaxation); air:
-//! ideal gas `gamma = 1.4`, 1 kg/m3; 1e5 Pa everywhere; residual volume fractions 1e-4.
-//! Numerics: MUSCL–Hancock with minmod, HLLC, CFL 0.8, alternating splitting, sliding
-//! with the swapped ghost fluid (default), transmissive boundaries. Cells cut by a region boundary
-//! (only for grids other than 700) take the solid fraction they are covered by, with the
-//! mass-weighted velocity.
+//! The scene (layout, materials, numerics) is `examples/common/plate.rs`, shared with
+//! `mpi_plate_impact`, its distributed run.
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use nalgebra::SVector;
-use solidfluid::geometry::{Shape, coverage};
-use solidfluid::model::{GhostFluid, Model, SolidFluid};
+use solidfluid::Result;
+use solidfluid::model::GhostFluid;
 use solidfluid::output::{ImageGrid, PvdSeries, write_vti};
 use solidfluid::plot::{ColourScale, FieldMap, MapOptions, field_map_png};
-use solidfluid::relax::{ImpactRelaxations, impact_relaxations};
-use solidfluid::riemann::Hllc;
 use solidfluid::scene::Progress;
-use solidfluid::scheme::{
-    Boundary, Geometry, Grid, Grid2, Limiter, PlaneBoundaries, PlaneSettings, PlaneSimulation,
-    Reconstruction, Safety, Splitting, TimeStepping,
-};
-use solidfluid::{Fluid, Result, Solid, presets};
+use solidfluid::scheme::{Safety, TimeStepping};
 
 #[path = "common/args.rs"]
 mod args;
+#[path = "common/plate.rs"]
+mod plate;
 use args::{Flags, unknown};
+use plate::{CONTACT, RHO_CU, SIDE, SPEED, Sim};
 
-const SIDE: f64 = 0.7;
-const EPS: f64 = 1e-4;
-const P0: f64 = 1e5;
-const RHO_CU: f64 = 8900.0;
-const RHO_AIR: f64 = 1.0;
-const SPEED: f64 = 800.0;
-const CONTACT: f64 = 0.30;
 const TIMES: [f64; 4] = [83e-6, 280e-6, 495e-6, 1.1e-3];
 
 struct Options {
@@ -100,51 +82,6 @@ fn options() -> Result<Options> {
         }
     }
     Ok(o)
-}
-
-type Relax = ImpactRelaxations<f64>;
-type Sim = PlaneSimulation<f64, SolidFluid, Hllc, Relax>;
-
-/// The initial field: covered fractions of the projectile and the plate in each cell.
-fn simulation(
-    cells: usize,
-    threads: Option<usize>,
-    ghost_fluid: Option<GhostFluid>,
-) -> Result<Sim> {
-    let cu: Solid = presets::copper(600e6)?;
-    let air: Fluid = presets::air();
-    let model = SolidFluid::new(cu, air).with_sliding(0.5, ghost_fluid)?;
-    let axis = Grid::new(0.0, SIDE, cells)?;
-    let grid = Grid2::new(axis, axis);
-    let h = [axis.dx(), axis.dx()];
-    let projectile = Shape::rectangle([0.199, 0.299], [0.30, 0.40])?;
-    let plate = Shape::rectangle([0.30, 0.40], [0.10, 0.60])?;
-    let fp = coverage(&projectile, [0.0, 0.0], h, [cells, cells], 1)?;
-    let fq = coverage(&plate, [0.0, 0.0], h, [cells, cells], 1)?;
-    let states = fp
-        .iter()
-        .zip(&fq)
-        .map(|(&a, &b)| {
-            let solid = (a + b).clamp(EPS, 1.0 - EPS);
-            // Mass-weighted velocity of the cell's content.
-            let mass = RHO_CU * solid + RHO_AIR * (1.0 - solid);
-            let u = RHO_CU * a * SPEED / mass;
-            let w = SVector::from([
-                solid, RHO_CU, RHO_AIR, u, 0.0, P0, P0, 1.0, 0.0, 0.0, 1.0, 1.0,
-            ]);
-            Ok(model.state(&model.local(&w)?))
-        })
-        .collect::<Result<Vec<_>>>()?;
-    let relax = impact_relaxations();
-    let settings = PlaneSettings {
-        reconstruction: Reconstruction::Muscl(Limiter::Minmod),
-        cfl: 0.8,
-        boundaries: PlaneBoundaries::all(Boundary::Transmissive),
-        splitting: Splitting::Alternating,
-        threads,
-        geometry: Geometry::Planar,
-    };
-    PlaneSimulation::new(model, Hllc, relax, grid, settings, states)
 }
 
 /// Number of connected regions (4-neighbours) of cells with `alpha_s >= level` and at
@@ -260,7 +197,7 @@ fn write_output(sim: &Sim, out: &Path, k: usize, series: &mut PvdSeries) -> Resu
 fn main() -> Result<()> {
     let o = options()?;
     std::fs::create_dir_all(&o.out)?;
-    let mut sim = simulation(o.cells, o.threads, o.ghost_fluid)?;
+    let mut sim = plate::scene(o.cells, o.threads, o.ghost_fluid)?.simulation()?;
     sim.set_safety(o.safety);
     let cells = o.cells * o.cells;
     println!(

@@ -1,0 +1,294 @@
+//! The plate-impact scene of `plate_impact` (`examples/common/plate.rs`) distributed
+//! over MPI ranks: each rank runs the same driver on a slab of rows and exchanges halo
+//! rows with its neighbours (`docs/parallel.md`). The results are those of one rank, bit
+//! for bit: the digest printed at the end does not depend on the number of ranks, the
+//! slabs or the threads.
+//!
+//! ```text
+//! cargo build --release --features mpi --example mpi_plate_impact
+//! mpirun -np 2 target/release/examples/mpi_plate_impact --cells 350 --steps 20
+//!     [--end T] [--threads K] [--rows A,B,...] [--out DIR] [--ghost-fluid swapped|off]
+//! ```
+//!
+//! `--cells N` (default 140) sets the `N × N` grid; the run goes `--steps N` steps, or
+//! to `--end T` (default 83 µs, the paper's first output time); `--threads K` gives each
+//! rank a pool of `K` threads (default 1); `--rows A,B,...` sets each rank's slab
+//! (default: as equal as can be); `--out DIR` writes the final fields as one piece per
+//! rank, `fields_<rank>.vti`, and the index `fields.pvti` that ParaView opens as one
+//! dataset. Rank 0 prints the slabs, the stepping time of the slowest rank, the cell
+//! updates per second, the bytes each rank sent per step and the time it spent in
+//! communication, and an FNV-1a digest of the whole grid's final states.
+
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::time::Instant;
+
+use mpi::environment::Threading;
+use solidfluid::model::{GhostFluid, Model, SolidFluid, Vector};
+use solidfluid::output::{Field, ImageGrid, write_pvti, write_vti_piece};
+use solidfluid::parallel::{Communicator, Decomposition, Mpi, Neighbour};
+use solidfluid::relax::impact_relaxations;
+use solidfluid::riemann::Hllc;
+use solidfluid::scheme::{PlaneSimulation, TimeStepping};
+use solidfluid::{Error, Result};
+
+#[path = "common/args.rs"]
+mod args;
+#[path = "common/plate.rs"]
+mod plate;
+use args::{Flags, unknown};
+
+type State = <SolidFluid as Model<f64>>::State;
+
+struct Options {
+    cells: usize,
+    steps: Option<usize>,
+    end: f64,
+    threads: usize,
+    rows: Option<Vec<usize>>,
+    out: Option<PathBuf>,
+    ghost_fluid: Option<GhostFluid>,
+}
+
+fn options() -> Result<Options> {
+    let mut o = Options {
+        cells: 140,
+        steps: None,
+        end: 83e-6,
+        threads: 1,
+        rows: None,
+        out: None,
+        ghost_fluid: Some(GhostFluid::Swapped),
+    };
+    let mut flags = Flags::from_env();
+    while let Some(flag) = flags.next_flag() {
+        match flag.as_str() {
+            "--cells" => o.cells = flags.cells(&flag, 10)?,
+            "--steps" => o.steps = Some(flags.cells(&flag, 1)?),
+            "--end" => o.end = flags.time(&flag)?,
+            "--threads" => o.threads = flags.cells(&flag, 1)?,
+            "--rows" => {
+                let v = flags.value(&flag)?;
+                let rows = v
+                    .split(',')
+                    .map(str::parse)
+                    .collect::<Result<Vec<usize>, _>>();
+                o.rows = Some(rows.map_err(|_| {
+                    Error::invalid_parameter(&flag, &v, "a comma-separated list of row counts")
+                })?);
+            }
+            "--out" => o.out = Some(PathBuf::from(flags.value(&flag)?)),
+            "--ghost-fluid" => o.ghost_fluid = flags.ghost_fluid(&flag)?,
+            other => {
+                return Err(unknown(
+                    other,
+                    "--cells N, --steps N, --end T, --threads K, --rows A,B,..., --out DIR or --ghost-fluid swapped|off",
+                ));
+            }
+        }
+    }
+    Ok(o)
+}
+
+/// [`Mpi`], counting the bytes this rank sends and the time it spends in each call.
+#[derive(Debug)]
+struct Counted {
+    inner: Mpi,
+    bytes: AtomicU64,
+    nanos: AtomicU64,
+}
+
+impl Counted {
+    fn count<V>(&self, bytes: usize, call: impl FnOnce() -> V) -> V {
+        let start = Instant::now();
+        let v = call();
+        let nanos = start.elapsed().as_nanos() as u64;
+        self.bytes.fetch_add(bytes as u64, Ordering::Relaxed);
+        self.nanos.fetch_add(nanos, Ordering::Relaxed);
+        v
+    }
+
+    /// Bytes sent and seconds spent so far.
+    fn totals(&self) -> (u64, f64) {
+        let nanos = self.nanos.load(Ordering::Relaxed);
+        (self.bytes.load(Ordering::Relaxed), nanos as f64 * 1e-9)
+    }
+}
+
+impl Communicator for Counted {
+    fn rank(&self) -> usize {
+        self.inner.rank()
+    }
+
+    fn size(&self) -> usize {
+        self.inner.size()
+    }
+
+    fn exchange(&self, below: Option<Neighbour<'_>>, above: Option<Neighbour<'_>>) {
+        let sent = [&below, &above]
+            .iter()
+            .filter_map(|n| n.as_ref().map(|n| 8 * n.send.len()))
+            .sum();
+        self.count(sent, || self.inner.exchange(below, above));
+    }
+
+    fn all_gather(&self, bytes: &[u8]) -> Vec<Vec<u8>> {
+        self.count(bytes.len(), || self.inner.all_gather(bytes))
+    }
+
+    fn gather(&self, values: &[f64]) -> Option<Vec<f64>> {
+        self.count(8 * values.len(), || self.inner.gather(values))
+    }
+
+    fn scatter(&self, values: Option<&[f64]>, counts: &[usize]) -> Vec<f64> {
+        let sent = values.map_or(0, |v| 8 * v.len());
+        self.count(sent, || self.inner.scatter(values, counts))
+    }
+}
+
+/// The largest of every rank's `value`.
+fn max_over_ranks(comm: &dyn Communicator, value: f64) -> f64 {
+    comm.all_gather(&value.to_le_bytes())
+        .iter()
+        .filter_map(|b| b.as_slice().try_into().ok().map(f64::from_le_bytes))
+        .fold(0.0, f64::max)
+}
+
+fn run(comm: Arc<Counted>) -> Result<()> {
+    let o = options()?;
+    let root = comm.rank() == 0;
+    let scene = plate::scene(o.cells, Some(o.threads), o.ghost_fluid)?;
+    let shared: Arc<dyn Communicator> = comm.clone();
+    let d = match o.rows.clone() {
+        Some(rows) => Decomposition::new(shared, rows)?,
+        None => Decomposition::even(shared, o.cells)?,
+    };
+    let owned = d.owned(d.rank());
+    let nx = o.cells;
+    let mine = scene.states[nx * owned.start..nx * owned.end].to_vec();
+    let mut sim = PlaneSimulation::new_distributed(
+        scene.model,
+        Hllc,
+        impact_relaxations(),
+        scene.grid,
+        scene.settings,
+        d.clone(),
+        mine,
+    )?;
+    if root {
+        println!(
+            "plate impact: {0}×{0} cells on {1} ranks (rows {2:?}), {3} thread(s) each",
+            o.cells,
+            d.size(),
+            d.rows(),
+            o.threads
+        );
+    }
+    comm.all_gather(&[]);
+    let (bytes0, comm0) = comm.totals();
+    let start = Instant::now();
+    match o.steps {
+        Some(n) => {
+            for _ in 0..n {
+                sim.step()?;
+            }
+        }
+        None => sim.run_until(o.end)?,
+    }
+    let elapsed = start.elapsed().as_secs_f64();
+    let (bytes1, comm1) = comm.totals();
+    let wall = max_over_ranks(&*comm, elapsed);
+    let in_comm = max_over_ranks(&*comm, comm1 - comm0);
+    let sent = max_over_ranks(&*comm, (bytes1 - bytes0) as f64);
+    let steps = sim.steps();
+    // The whole grid's final states, in order, on rank 0.
+    let values: Vec<f64> = sim
+        .states()
+        .iter()
+        .flat_map(|s| (0..State::LEN).map(|k| s[k]))
+        .collect();
+    let all = comm.gather(&values);
+    if let Some(all) = all {
+        let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
+        for v in all {
+            hash = (hash ^ v.to_bits()).wrapping_mul(0x0100_0000_01b3);
+        }
+        let cells = (o.cells * o.cells) as f64;
+        println!(
+            "{steps} steps to t = {:.3e} s in {wall:.2} s (slowest rank): {:.3e} cell-updates/s",
+            sim.time(),
+            cells * steps as f64 / wall
+        );
+        println!(
+            "per step and rank, at most: {:.0} bytes sent, {:.2} ms in communication ({:.1} % of the stepping)",
+            sent / steps as f64,
+            in_comm / steps as f64 * 1e3,
+            100.0 * in_comm / wall
+        );
+        println!("checksum of the final states: {hash:016x}");
+    }
+    if let Some(dir) = &o.out {
+        write_fields(&sim, &d, dir)?;
+    }
+    Ok(())
+}
+
+/// This rank's rows as `fields_<rank>.vti`, and on rank 0 the index `fields.pvti`.
+fn write_fields(sim: &plate::Sim, d: &Decomposition, dir: &std::path::Path) -> Result<()> {
+    std::fs::create_dir_all(dir)?;
+    let g = sim.grid();
+    let whole = ImageGrid::new(
+        [g.x.x_min(), g.y.x_min()],
+        [g.x.dx(), g.y.dx()],
+        [g.x.cells(), g.y.cells()],
+    )?;
+    let rows = sim.profiles()?;
+    let field = |f: &dyn Fn(usize) -> f64| -> Vec<f64> { (0..rows.len()).map(f).collect() };
+    let alpha = field(&|c| rows[c].0.alpha);
+    let rho = field(&|c| rows[c].0.rho);
+    let p = field(&|c| rows[c].0.p);
+    let velocity: Vec<[f64; 2]> = rows.iter().map(|(r, _)| [r.u, r.v]).collect();
+    let fields = [
+        ("alpha_s", Field::Scalar(&alpha)),
+        ("rho", Field::Scalar(&rho)),
+        ("p", Field::Scalar(&p)),
+        ("velocity", Field::Vector(&velocity)),
+    ];
+    let piece = |r: usize| PathBuf::from(format!("fields_{r}.vti"));
+    let rank = d.rank();
+    write_vti_piece(
+        &dir.join(piece(rank)),
+        &whole,
+        sim.owned_rows(),
+        Some(sim.time()),
+        &fields,
+    )?;
+    if rank == 0 {
+        let pieces: Vec<_> = (0..d.size())
+            .map(|r| (d.owned(r), dir.join(piece(r))))
+            .collect();
+        write_pvti(&dir.join("fields.pvti"), &whole, &pieces, &fields)?;
+        println!("fields in {}", dir.join("fields.pvti").display());
+    }
+    Ok(())
+}
+
+fn main() {
+    let Some((universe, _)) = mpi::initialize_with_threading(Threading::Serialized) else {
+        eprintln!("error: MPI could not be initialised");
+        std::process::exit(1);
+    };
+    let result = Mpi::new(universe.world()).and_then(|inner| {
+        run(Arc::new(Counted {
+            inner,
+            bytes: AtomicU64::new(0),
+            nanos: AtomicU64::new(0),
+        }))
+    });
+    if let Err(e) = result {
+        eprintln!("error: {e}");
+        drop(universe);
+        std::process::exit(1);
+    }
+}

@@ -32,6 +32,8 @@
 //!   relaxation operators it applies after each step (plastic, pressure, residual reset);
 //! - [`scheme::PlaneSimulation`]: the 2D plane driver, the same 1D scheme swept along
 //!   `x` and `y` by dimensional splitting;
+//! - [`parallel`]: distributed 2D runs over MPI ranks (slabs of rows, halo exchange,
+//!   results identical bit for bit to one rank; the MPI transport needs feature `mpi`);
 //! - [`checkpoint`]: save a run's full state to a file and restore it, to restart a run
 //!   bit for bit ([`scheme::Simulation::save_checkpoint`],
 //!   [`scheme::Simulation::restore_checkpoint`]);

@@ -4,15 +4,16 @@
 //!
 //! - [`Communicator`]: what a slab needs from the other ranks (point-to-point halo
 //!   exchange, an all-gather, and a gather and scatter to rank 0 for checkpoints). The
-//!   MPI implementation is `Mpi` (feature `mpi`); another transport only needs these
-//!   five calls.
+//!   MPI implementation is `Mpi` (feature `mpi`); another transport implements these
+//!   six methods (`tests/common/in_process.rs` does it with threads and channels).
 //! - [`Decomposition`]: which rows each rank owns (equal slabs, or any sizes of at least
 //!   [`HALO`] rows).
 //!
 //! Each rank runs the same driver, models, Riemann solvers and relaxations on its slab,
 //! widened by [`HALO`] rows on each side that borders another slab; the results are
 //! identical bit for bit to a single-rank run for any number of ranks and any
-//! decomposition (`tests/mpi.rs` checks it under `mpirun`).
+//! decomposition (`tests/mpi.rs` checks it under `mpirun`, `tests/decomposed.rs` with
+//! ranks as threads).
 
 use std::fmt::Debug;
 use std::ops::Range;

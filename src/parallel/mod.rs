@@ -164,3 +164,59 @@ impl Decomposition {
         self.rows.len() - 1
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A communicator that only knows its place (the decomposition asks no more).
+    #[derive(Debug)]
+    struct Place(usize, usize);
+
+    impl Communicator for Place {
+        fn rank(&self) -> usize {
+            self.0
+        }
+        fn size(&self) -> usize {
+            self.1
+        }
+        fn exchange(&self, _: Option<Neighbour<'_>>, _: Option<Neighbour<'_>>) {
+            unreachable!("not used by the decomposition")
+        }
+        fn all_gather(&self, _: &[u8]) -> Vec<Vec<u8>> {
+            unreachable!("not used by the decomposition")
+        }
+        fn gather(&self, _: &[f64]) -> Option<Vec<f64>> {
+            unreachable!("not used by the decomposition")
+        }
+        fn scatter(&self, _: Option<&[f64]>, _: &[usize]) -> Vec<f64> {
+            unreachable!("not used by the decomposition")
+        }
+    }
+
+    fn on(rank: usize, size: usize) -> Arc<dyn Communicator> {
+        Arc::new(Place(rank, size))
+    }
+
+    #[test]
+    fn even_slabs_differ_by_one_row_at_most_and_cover_the_grid() {
+        let d = Decomposition::even(on(1, 3), 11).unwrap();
+        assert_eq!(d.rows(), [4, 4, 3]);
+        assert_eq!((d.owned(0), d.owned(1), d.owned(2)), (0..4, 4..8, 8..11));
+        assert_eq!((d.rank(), d.size(), d.total_rows()), (1, 3, 11));
+        let owners: Vec<usize> = (0..11).map(|j| d.owner(j)).collect();
+        assert_eq!(owners, [0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2]);
+    }
+
+    #[test]
+    fn slabs_need_one_size_per_rank_of_at_least_the_halo() {
+        assert!(Decomposition::new(on(0, 2), vec![HALO, 20]).is_ok());
+        for rows in [vec![10], vec![10, 10, 10], vec![HALO - 1, 20]] {
+            match Decomposition::new(on(0, 2), rows) {
+                Err(Error::InvalidParameter { .. }) => {}
+                other => panic!("accepted: {other:?}"),
+            }
+        }
+        assert!(Decomposition::even(on(0, 4), 4 * HALO - 1).is_err());
+    }
+}

@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::{sf_prim, simulation, state_of, water_air};
+use common::{copper_impact_model, copper_impact_prim, simulation, state_of, water_air};
 use nalgebra::SVector;
 use proptest::prelude::*;
 use solidfluid::checkpoint::{MAGIC, VERSION, read_scene};
@@ -18,7 +18,7 @@ use solidfluid::scheme::{
     Boundary, Geometry, Grid, Grid2, Limiter, PlaneBoundaries, PlaneSettings, PlaneSimulation,
     Reconstruction, Settings, Simulation, Splitting, TimeStepping,
 };
-use solidfluid::{Error, Fluid, Solid, StiffenedGas, presets};
+use solidfluid::{Error, StiffenedGas, presets};
 use std::path::{Path, PathBuf};
 
 const MUSCL: Reconstruction = Reconstruction::Muscl(Limiter::Minmod);
@@ -147,29 +147,14 @@ fn impact(
     cells: usize,
     splitting: Splitting,
 ) -> PlaneSimulation<f64, SolidFluid, Hllc, WilkinsRelax> {
-    let cu: Solid = presets::copper(600e6).unwrap();
-    let air: Fluid = presets::air();
-    let model = SolidFluid::new(cu, air)
-        .with_sliding(0.5, Some(GhostFluid::Swapped))
-        .unwrap();
+    let model = copper_impact_model(true);
     let axis = Grid::new(0.0, 0.7, cells).unwrap();
     let grid = Grid2::new(axis, axis);
-    let eps = 1e-4;
     let mut states = Vec::new();
     for j in 0..cells {
         for i in 0..cells {
             let (x, y) = grid.centre(i, j);
-            let plate = (0.30..0.40).contains(&x) && (0.10..0.60).contains(&y);
-            let projectile = (0.199..0.299).contains(&x) && (0.30..0.40).contains(&y);
-            let (alpha, u) = match (plate, projectile) {
-                (true, _) => (1.0 - eps, 0.0),
-                (_, true) => (1.0 - eps, 800.0),
-                _ => (eps, 0.0),
-            };
-            states.push(state_of(
-                &model,
-                &sf_prim(&model, alpha, 8900.0, 1.0, u, 0.0, 1e5),
-            ));
+            states.push(state_of(&model, &copper_impact_prim(&model, x, y, false)));
         }
     }
     let settings = PlaneSettings {

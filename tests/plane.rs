@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{sf_prim, state_of, water_air};
+use common::{copper_impact_model, copper_impact_prim, sf_prim, state_of, water_air};
 use nalgebra::SVector;
 use solidfluid::model::{GhostFluid, Model, SolidFluid, Vector};
 use solidfluid::relax::{
@@ -15,7 +15,7 @@ use solidfluid::scheme::{
     Boundary, Geometry, Grid, Grid2, Limiter, PlaneBoundaries, PlaneSettings, PlaneSimulation,
     Reconstruction, Settings, Simulation, Splitting, TimeStepping,
 };
-use solidfluid::{Fluid, Solid, presets};
+use solidfluid::{Solid, presets};
 
 const MUSCL: Reconstruction = Reconstruction::Muscl(Limiter::Minmod);
 
@@ -267,14 +267,8 @@ fn wilkins_plate_along_x_and_y_reproduces_the_1d_solver() {
 type Impact = PlaneSimulation<f64, SolidFluid, Hllc, WilkinsRelax>;
 
 fn impact(cells: usize, threads: Option<usize>, ghost_fluid: bool) -> Impact {
-    let cu: Solid = presets::copper(600e6).unwrap();
-    let air: Fluid = presets::air();
-    let model = SolidFluid::new(cu, air)
-        .with_sliding(0.5, ghost_fluid.then_some(GhostFluid::Swapped))
-        .unwrap();
+    let model = copper_impact_model(ghost_fluid);
     let axis = Grid::new(0.0, 0.7, cells).unwrap();
-    let eps = 1e-4;
-    let m = model;
     plane(
         model,
         Hllc,
@@ -283,16 +277,7 @@ fn impact(cells: usize, threads: Option<usize>, ghost_fluid: bool) -> Impact {
         PlaneBoundaries::all(Boundary::Transmissive),
         Splitting::Alternating,
         threads,
-        move |x, y| {
-            let plate = (0.30..0.40).contains(&x) && (0.10..0.60).contains(&y);
-            let projectile = (0.199..0.299).contains(&x) && (0.30..0.40).contains(&y);
-            let (alpha, u) = match (plate, projectile) {
-                (true, _) => (1.0 - eps, 0.0),
-                (_, true) => (1.0 - eps, 800.0),
-                _ => (eps, 0.0),
-            };
-            sf_prim(&m, alpha, 8900.0, 1.0, u, 0.0, 1e5)
-        },
+        move |x, y| copper_impact_prim(&model, x, y, false),
     )
 }
 

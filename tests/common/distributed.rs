@@ -7,7 +7,7 @@
 use std::path::PathBuf;
 use std::sync::Arc;
 
-use crate::common::{sf_prim, state_of};
+use crate::common::{copper_impact_model, copper_impact_prim, sf_prim, state_of};
 use nalgebra::SVector;
 use solidfluid::model::{GhostFluid, Model, SolidFluid, TwoFluid, Vector, Wall};
 use solidfluid::parallel::{Communicator, Decomposition, HALO};
@@ -70,31 +70,14 @@ fn settings(boundaries: PlaneBoundaries, splitting: Splitting) -> PlaneSettings<
 /// with the swapped ghost fluid (`examples/plate_impact.rs` at low resolution); moving
 /// along `y` (across the slabs) when `rotated`.
 fn impact(cells: usize, rotated: bool) -> Scene<SolidFluid, ImpactRelaxations<f64>> {
-    let cu: Solid = presets::copper(600e6).unwrap();
-    let air: Fluid = presets::air();
-    let model = SolidFluid::new(cu, air)
-        .with_sliding(0.5, Some(GhostFluid::Swapped))
-        .unwrap();
+    let model = copper_impact_model(true);
     let axis = Grid::new(0.0, 0.7, cells).unwrap();
     let grid = Grid2::new(axis, axis);
-    let eps = 1e-4;
     let mut states = Vec::new();
     for j in 0..cells {
         for i in 0..cells {
             let (x, y) = grid.centre(i, j);
-            let (x, y) = if rotated { (y, x) } else { (x, y) };
-            let plate = (0.30..0.40).contains(&x) && (0.10..0.60).contains(&y);
-            let projectile = (0.199..0.299).contains(&x) && (0.30..0.40).contains(&y);
-            let (alpha, speed) = match (plate, projectile) {
-                (true, _) => (1.0 - eps, 0.0),
-                (_, true) => (1.0 - eps, 800.0),
-                _ => (eps, 0.0),
-            };
-            let (u, v) = if rotated { (0.0, speed) } else { (speed, 0.0) };
-            states.push(state_of(
-                &model,
-                &sf_prim(&model, alpha, 8900.0, 1.0, u, v, 1e5),
-            ));
+            states.push(state_of(&model, &copper_impact_prim(&model, x, y, rotated)));
         }
     }
     Scene {

@@ -2,7 +2,7 @@
 #![allow(dead_code)]
 
 use nalgebra::SVector;
-use solidfluid::model::{Model, SolidFluid, TwoFluid};
+use solidfluid::model::{GhostFluid, Model, SolidFluid, TwoFluid};
 use solidfluid::relax::PressureRelaxation;
 use solidfluid::riemann::RiemannSolver;
 use solidfluid::scheme::{Boundary, Grid, Reconstruction, Settings, Simulation, TimeStepping};
@@ -42,6 +42,36 @@ pub fn sf_prim(
 ) -> SVector<f64, 12> {
     let j = (rho_s / model.solid().reference_density()).cbrt();
     SVector::from([alpha_s, rho_s, rho_g, u, v, p, p, j, 0.0, 0.0, j, j])
+}
+
+/// The paper's copper projectile on a copper plate (spec §8.2), copper with
+/// `sigma_Y = 600 MPa` and air, with sliding at solid–air faces (the swapped ghost fluid
+/// when `ghost_fluid`).
+pub fn copper_impact_model(ghost_fluid: bool) -> SolidFluid {
+    let cu: Solid = presets::copper(600e6).unwrap();
+    let air: Fluid = presets::air();
+    SolidFluid::new(cu, air)
+        .with_sliding(0.5, ghost_fluid.then_some(GhostFluid::Swapped))
+        .unwrap()
+}
+
+/// The primitive state of that impact at the point `(x, y)` (m) of the 0.7 m square:
+/// the plate at `x` in [0.30, 0.40], `y` in [0.10, 0.60], the projectile at `x` in
+/// [0.199, 0.299], `y` in [0.30, 0.40] moving at 800 m/s along `x`, residual fractions
+/// 1e-4, 1e5 Pa; with `x` and `y` swapped when `rotated` (the projectile moving along
+/// `y`).
+pub fn copper_impact_prim(model: &SolidFluid, x: f64, y: f64, rotated: bool) -> SVector<f64, 12> {
+    let eps = 1e-4;
+    let (x, y) = if rotated { (y, x) } else { (x, y) };
+    let plate = (0.30..0.40).contains(&x) && (0.10..0.60).contains(&y);
+    let projectile = (0.199..0.299).contains(&x) && (0.30..0.40).contains(&y);
+    let (alpha, speed) = match (plate, projectile) {
+        (true, _) => (1.0 - eps, 0.0),
+        (_, true) => (1.0 - eps, 800.0),
+        _ => (eps, 0.0),
+    };
+    let (u, v) = if rotated { (0.0, speed) } else { (speed, 0.0) };
+    sf_prim(model, alpha, 8900.0, 1.0, u, v, 1e5)
 }
 
 /// The stored state of primitive variables.

@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::{copper_impact_model, copper_impact_prim, simulation, state_of, water_air};
+use common::{copper_impact_model, copper_impact_states, simulation, state_of, water_air};
 use nalgebra::SVector;
 use proptest::prelude::*;
 use solidfluid::checkpoint::{MAGIC, VERSION, read_scene};
@@ -15,7 +15,7 @@ use solidfluid::relax::{
 };
 use solidfluid::riemann::{Hllc, RiemannSolver};
 use solidfluid::scheme::{
-    Boundary, Geometry, Grid, Grid2, Limiter, PlaneBoundaries, PlaneSettings, PlaneSimulation,
+    Boundary, Geometry, Grid, Limiter, PlaneBoundaries, PlaneSettings, PlaneSimulation,
     Reconstruction, Settings, Simulation, Splitting, TimeStepping,
 };
 use solidfluid::{Error, StiffenedGas, presets};
@@ -148,15 +148,7 @@ fn impact(
     splitting: Splitting,
 ) -> PlaneSimulation<f64, SolidFluid, Hllc, WilkinsRelax> {
     let model = copper_impact_model(true);
-    let axis = Grid::new(0.0, 0.7, cells).unwrap();
-    let grid = Grid2::new(axis, axis);
-    let mut states = Vec::new();
-    for j in 0..cells {
-        for i in 0..cells {
-            let (x, y) = grid.centre(i, j);
-            states.push(state_of(&model, &copper_impact_prim(&model, x, y, false)));
-        }
-    }
+    let (grid, states) = copper_impact_states(&model, cells, false);
     let settings = PlaneSettings {
         reconstruction: MUSCL,
         cfl: 0.8,

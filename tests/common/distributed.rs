@@ -7,7 +7,7 @@
 use std::path::PathBuf;
 use std::sync::Arc;
 
-use crate::common::{copper_impact_model, copper_impact_prim, sf_prim, state_of};
+use crate::common::{copper_impact_model, copper_impact_states, sf_prim, state_of};
 use nalgebra::SVector;
 use solidfluid::model::{GhostFluid, Model, SolidFluid, TwoFluid, Vector, Wall};
 use solidfluid::parallel::{Communicator, Decomposition, HALO};
@@ -71,15 +71,7 @@ fn settings(boundaries: PlaneBoundaries, splitting: Splitting) -> PlaneSettings<
 /// along `y` (across the slabs) when `rotated`.
 fn impact(cells: usize, rotated: bool) -> Scene<SolidFluid, ImpactRelaxations<f64>> {
     let model = copper_impact_model(true);
-    let axis = Grid::new(0.0, 0.7, cells).unwrap();
-    let grid = Grid2::new(axis, axis);
-    let mut states = Vec::new();
-    for j in 0..cells {
-        for i in 0..cells {
-            let (x, y) = grid.centre(i, j);
-            states.push(state_of(&model, &copper_impact_prim(&model, x, y, rotated)));
-        }
-    }
+    let (grid, states) = copper_impact_states(&model, cells, rotated);
     Scene {
         model,
         relax: impact_relaxations(),

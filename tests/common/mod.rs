@@ -5,7 +5,9 @@ use nalgebra::SVector;
 use solidfluid::model::{GhostFluid, Model, SolidFluid, TwoFluid};
 use solidfluid::relax::PressureRelaxation;
 use solidfluid::riemann::RiemannSolver;
-use solidfluid::scheme::{Boundary, Grid, Reconstruction, Settings, Simulation, TimeStepping};
+use solidfluid::scheme::{
+    Boundary, Grid, Grid2, Reconstruction, Settings, Simulation, TimeStepping,
+};
 use solidfluid::{Fluid, Solid, StiffenedGas, presets};
 
 /// Elastic aluminium (Wilkins' data, no yield strength) and air.
@@ -72,6 +74,24 @@ pub fn copper_impact_prim(model: &SolidFluid, x: f64, y: f64, rotated: bool) -> 
     };
     let (u, v) = if rotated { (0.0, speed) } else { (speed, 0.0) };
     sf_prim(model, alpha, 8900.0, 1.0, u, v, 1e5)
+}
+
+/// That impact on `cells × cells` cells of the 0.7 m square: the grid and the states.
+pub fn copper_impact_states(
+    model: &SolidFluid,
+    cells: usize,
+    rotated: bool,
+) -> (Grid2<f64>, Vec<<SolidFluid as Model<f64>>::State>) {
+    let axis = Grid::new(0.0, 0.7, cells).unwrap();
+    let grid = Grid2::new(axis, axis);
+    let mut states = Vec::with_capacity(cells * cells);
+    for j in 0..cells {
+        for i in 0..cells {
+            let (x, y) = grid.centre(i, j);
+            states.push(state_of(model, &copper_impact_prim(model, x, y, rotated)));
+        }
+    }
+    (grid, states)
 }
 
 /// The stored state of primitive variables.

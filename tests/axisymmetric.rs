@@ -546,7 +546,7 @@ fn radial_elastic_wave_in_copper_follows_linear_elasticity() {
 /// pressure relaxation; 4.8% on 70 × 30 cells, and 15% there with the hoop cobasis and
 /// the phase energies' transport at the cell value, which grew a channel of hot gas along
 /// the axis, `docs/axisymmetric.md` §6); L1 = 23.12 mm (5.1% above the paper's, 1.9%
-/// above the full resolution's). About a minute in release on one core.
+/// above the full resolution's). About 35 s in release.
 #[test]
 fn reduced_taylor_bar_stops_conserving_mass_and_energy() {
     use solidfluid::geometry::{Shape, coverage};

@@ -29,7 +29,7 @@ use std::time::Instant;
 
 use solidfluid::geometry::{Shape, coverage};
 use solidfluid::model::{GhostFluid, Model, SolidFluid, Wall};
-use solidfluid::output::{ImageGrid, PvdSeries, write_vti};
+use solidfluid::output::PvdSeries;
 use solidfluid::plot::{ColourScale, FieldMap, MapOptions, field_map_png};
 use solidfluid::relax::{ImpactRelaxations, impact_relaxations};
 use solidfluid::riemann::Hllc;
@@ -42,7 +42,10 @@ use solidfluid::{Fluid, Result, Solid, presets};
 
 #[path = "common/args.rs"]
 mod args;
+#[path = "common/fields.rs"]
+mod fields;
 use args::{Flags, unknown};
+use fields::write_fields;
 
 const SIDE: f64 = 0.7;
 const EPS: f64 = 1e-4;
@@ -165,29 +168,9 @@ fn perforated(sim: &Sim, alpha: &[f64]) -> Option<bool> {
 fn write_output(sim: &Sim, out: &Path, k: usize, series: &mut PvdSeries) -> Result<()> {
     let g = *sim.grid();
     let (nx, ny) = g.cells();
-    let rows = sim.profiles()?;
-    let field = |f: &dyn Fn(usize) -> f64| -> Vec<f64> { (0..rows.len()).map(f).collect() };
-    let alpha = field(&|c| rows[c].0.alpha);
-    let rho = field(&|c| rows[c].0.rho);
-    let u = field(&|c| rows[c].0.u);
-    let v = field(&|c| rows[c].0.v);
-    let p = field(&|c| rows[c].0.p);
-    let grid = ImageGrid::new([0.0, 0.0], [g.x.dx(), g.y.dx()], [nx, ny])?;
-    let vti = out.join(format!("fields_{k}.vti"));
-    write_vti(
-        &vti,
-        &grid,
-        Some(sim.time()),
-        &[
-            ("alpha_s", &alpha),
-            ("rho", &rho),
-            ("u_axial", &u),
-            ("v_radial", &v),
-            ("p", &p),
-        ],
-    )?;
-    series.push(sim.time(), &vti)?;
-    series.write()?;
+    let snap = write_fields(sim, out, k, series)?;
+    let rho: Vec<f64> = snap.profiles.iter().map(|c| c.0.rho).collect();
+    let alpha: Vec<f64> = snap.profiles.iter().map(|c| c.0.alpha).collect();
     let t_ms = sim.time() * 1e3;
     field_map_png(
         &out.join(format!("density_{t_ms:.1}ms.png")),

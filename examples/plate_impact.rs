@@ -28,13 +28,16 @@ use std::time::Instant;
 
 use solidfluid::Result;
 use solidfluid::model::GhostFluid;
-use solidfluid::output::{ImageGrid, PvdSeries, write_vti};
+use solidfluid::output::PvdSeries;
 use solidfluid::plot::{ColourScale, FieldMap, MapOptions, field_map_png};
 use solidfluid::scene::Progress;
 use solidfluid::scheme::{Safety, TimeStepping};
 
 #[path = "common/args.rs"]
 mod args;
+#[path = "common/fields.rs"]
+mod fields;
+use fields::write_fields;
 #[path = "common/plate.rs"]
 mod plate;
 use args::{Flags, unknown};
@@ -126,35 +129,10 @@ fn pieces(alpha: &[f64], n: usize, level: f64, min_cells: usize) -> usize {
 
 fn write_output(sim: &Sim, out: &Path, k: usize, series: &mut PvdSeries) -> Result<()> {
     let n = sim.grid().x.cells();
-    let rows = sim.profiles()?;
-    let field = |f: &dyn Fn(usize) -> f64| -> Vec<f64> { (0..rows.len()).map(f).collect() };
-    let alpha = field(&|c| rows[c].0.alpha);
-    let rho = field(&|c| rows[c].0.rho);
-    let u = field(&|c| rows[c].0.u);
-    let v = field(&|c| rows[c].0.v);
-    let p = field(&|c| rows[c].0.p);
-    let sxx = field(&|c| rows[c].0.sigma11);
-    let syy = field(&|c| rows[c].1);
-    let sxy = field(&|c| rows[c].0.sigma12);
-    let grid = ImageGrid::new([0.0, 0.0], [sim.grid().x.dx(), sim.grid().y.dx()], [n, n])?;
-    let vti = out.join(format!("fields_{k}.vti"));
-    write_vti(
-        &vti,
-        &grid,
-        Some(sim.time()),
-        &[
-            ("alpha_s", &alpha),
-            ("rho", &rho),
-            ("u", &u),
-            ("v", &v),
-            ("p", &p),
-            ("sigma_xx", &sxx),
-            ("sigma_yy", &syy),
-            ("sigma_xy", &sxy),
-        ],
-    )?;
-    series.push(sim.time(), &vti)?;
-    series.write()?;
+    let snap = write_fields(sim, out, k, series)?;
+    let rows = &snap.profiles;
+    let rho: Vec<f64> = rows.iter().map(|c| c.0.rho).collect();
+    let alpha: Vec<f64> = rows.iter().map(|c| c.0.alpha).collect();
     let t_us = sim.time() * 1e6;
     let map = FieldMap {
         values: &rho,

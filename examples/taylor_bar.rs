@@ -65,7 +65,7 @@ use std::time::Instant;
 
 use solidfluid::geometry::{Shape, coverage};
 use solidfluid::model::{GhostFluid, Model, SolidFluid, Wall};
-use solidfluid::output::{ImageGrid, PvdSeries, write_vti};
+use solidfluid::output::PvdSeries;
 use solidfluid::plot::{
     ColourScale, Curve, FieldMap, MapOptions, Panel, field_map_png, profiles_png,
 };
@@ -80,7 +80,10 @@ use solidfluid::{Fluid, Result, Solid, presets};
 
 #[path = "common/args.rs"]
 mod args;
+#[path = "common/fields.rs"]
+mod fields;
 use args::{Flags, unknown};
+use fields::write_fields;
 
 const LENGTH: f64 = 35e-3;
 const RADIUS: f64 = 15e-3;
@@ -325,35 +328,9 @@ fn print_axis_rows(sim: &Sim, l1: f64) -> Result<()> {
 fn write_output(sim: &Sim, m0: f64, out: &Path, k: usize, series: &mut PvdSeries) -> Result<()> {
     let g = *sim.grid();
     let (nx, ny) = g.cells();
-    let rows = sim.profiles()?;
-    let field = |f: &dyn Fn(usize) -> f64| -> Vec<f64> { (0..rows.len()).map(f).collect() };
-    let alpha = field(&|c| rows[c].0.alpha);
-    let rho = field(&|c| rows[c].0.rho);
-    let u = field(&|c| rows[c].0.u);
-    let v = field(&|c| rows[c].0.v);
-    let p = field(&|c| rows[c].0.p);
-    let sxx = field(&|c| rows[c].0.sigma11);
-    let srr = field(&|c| rows[c].1);
-    let sxr = field(&|c| rows[c].0.sigma12);
-    let grid = ImageGrid::new([0.0, 0.0], [g.x.dx(), g.y.dx()], [nx, ny])?;
-    let vti = out.join(format!("fields_{k}.vti"));
-    write_vti(
-        &vti,
-        &grid,
-        Some(sim.time()),
-        &[
-            ("alpha_s", &alpha),
-            ("rho", &rho),
-            ("u_axial", &u),
-            ("v_radial", &v),
-            ("p", &p),
-            ("sigma_xx", &sxx),
-            ("sigma_rr", &srr),
-            ("sigma_xr", &sxr),
-        ],
-    )?;
-    series.push(sim.time(), &vti)?;
-    series.write()?;
+    let snap = write_fields(sim, out, k, series)?;
+    let rho: Vec<f64> = snap.profiles.iter().map(|c| c.0.rho).collect();
+    let p: Vec<f64> = snap.profiles.iter().map(|c| c.0.p).collect();
     let t_us = sim.time() * 1e6;
     let axes = ["x, axial (m)", "r (m)"];
     let size = (900, 460);

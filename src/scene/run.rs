@@ -64,6 +64,76 @@ pub const PLANE_FIELDS: [&str; 8] = [
     "alpha", "rho", "u", "v", "p", "sigma_xx", "sigma_yy", "sigma_xy",
 ];
 
+impl PlaneSnapshot {
+    /// The snapshot of `sim` now: what [`Scene::run`] writes at each output time, for a
+    /// program that drives a [`PlaneSimulation`] itself (the impact examples do).
+    ///
+    /// # Errors
+    /// [`Error::NonPhysicalState`](crate::Error::NonPhysicalState) if a state does not
+    /// convert to its mixture values.
+    pub fn of<M, R, X>(sim: &PlaneSimulation<f64, M, R, X>) -> Result<Self>
+    where
+        M: Model<f64>,
+        R: RiemannSolver<f64, M>,
+        X: Relaxation<f64, M>,
+    {
+        Ok(PlaneSnapshot {
+            time: sim.time(),
+            states: StateFields::of::<M>(sim.states()),
+            profiles: sim.profiles()?,
+        })
+    }
+
+    /// The values of the field `name`, one of [`PLANE_FIELDS`], in every cell
+    /// (row-major, `x` fastest); `None` for another name.
+    pub fn field(&self, name: &str) -> Option<Vec<f64>> {
+        let k = PLANE_FIELDS.iter().position(|&f| f == name)?;
+        Some(self.field_at(k))
+    }
+
+    /// The values of `PLANE_FIELDS[k]` (`k` below its length) in every cell.
+    fn field_at(&self, k: usize) -> Vec<f64> {
+        type Derived = fn(&(Profile<f64>, f64)) -> f64;
+        const DERIVED: [Derived; 8] = [
+            |c| c.0.alpha,
+            |c| c.0.rho,
+            |c| c.0.u,
+            |c| c.0.v,
+            |c| c.0.p,
+            |c| c.0.sigma11,
+            |c| c.1,
+            |c| c.0.sigma12,
+        ];
+        self.profiles.iter().map(DERIVED[k]).collect()
+    }
+
+    /// Writes the snapshot as a VTK image file on `image` (its cells must be the
+    /// snapshot's): the stored-state components, then the [`PLANE_FIELDS`] not already
+    /// among them, then the vector `velocity`. In axisymmetric geometry `x` is the axis
+    /// and `y` the radius: `v` is the radial velocity, `sigma_yy` is `sigma_rr`.
+    ///
+    /// # Errors
+    /// As [`write_vti_fields`](crate::output::write_vti_fields).
+    pub fn write_vti(&self, path: &Path, image: &ImageGrid) -> Result<()> {
+        let names = self.states.names;
+        let values: Vec<(&str, Vec<f64>)> = PLANE_FIELDS
+            .iter()
+            .enumerate()
+            .filter(|(_, name)| !names.contains(name))
+            .map(|(k, name)| (*name, self.field_at(k)))
+            .collect();
+        let velocity: Vec<[f64; 2]> = self.profiles.iter().map(|c| [c.0.u, c.0.v]).collect();
+        let mut fields: Vec<(&str, Field<'_>)> = names
+            .iter()
+            .zip(&self.states.values)
+            .map(|(name, v)| (*name, Field::Scalar(v)))
+            .collect();
+        fields.extend(values.iter().map(|(name, v)| (*name, Field::Scalar(v))));
+        fields.push(("velocity", Field::Vector(&velocity)));
+        write_vti_fields(path, image, Some(self.time), &fields)
+    }
+}
+
 /// The checkpoint [`Scene::run`] writes when a run breaks down.
 const LAST_GOOD_CHECKPOINT: &str = "last_good_state.ckpt";
 
@@ -142,19 +212,6 @@ struct PlaneRun<'a> {
     breakdown: Callback<'a, PlaneSnapshot>,
 }
 
-fn plane_snapshot<M, R, X>(s: &PlaneSimulation<f64, M, R, X>) -> Result<PlaneSnapshot>
-where
-    M: Model<f64>,
-    R: RiemannSolver<f64, M>,
-    X: Relaxation<f64, M>,
-{
-    Ok(PlaneSnapshot {
-        time: s.time(),
-        states: StateFields::of::<M>(s.states()),
-        profiles: s.profiles()?,
-    })
-}
-
 impl Launch for PlaneRun<'_> {
     fn launch<M, R, X>(
         &mut self,
@@ -183,12 +240,12 @@ impl Launch for PlaneRun<'_> {
         scene.drive(
             sim,
             *progress,
-            |s| output(&plane_snapshot(s)?),
+            |s| output(&PlaneSnapshot::of(s)?),
             |s| {
                 if let Some(path) = checkpoint {
                     s.save_checkpoint(path, Some(&scene.text))?;
                 }
-                breakdown(&plane_snapshot(s)?)
+                breakdown(&PlaneSnapshot::of(s)?)
             },
         )
     }
@@ -376,7 +433,7 @@ impl Scene {
             &mut |snap| {
                 let k = series.len();
                 let path = out_dir.join(format!("fields_{k}.vti"));
-                write_plane_vti(&path, image, snap)?;
+                snap.write_vti(&path, image)?;
                 series.push(snap.time, &path)?;
                 series.write()?;
                 files.push(path);
@@ -395,7 +452,7 @@ impl Scene {
                 let _ = extent;
                 Ok(())
             },
-            &mut |snap| write_plane_vti(&out_dir.join("last_good_state.vti"), image, snap),
+            &mut |snap| snap.write_vti(&out_dir.join("last_good_state.vti"), image),
         )?;
         files.push(series.path().to_path_buf());
         summary.files = files;
@@ -447,7 +504,7 @@ impl Scene {
         snap: &PlaneSnapshot,
     ) -> Result<()> {
         use crate::plot::{FieldMap, MapOptions, field_map_png};
-        let values = plane_field(snap, k);
+        let values = snap.field_at(k);
         let label = [
             "alpha_s (or alpha_1)",
             "density (kg/m^3)",
@@ -525,43 +582,6 @@ impl Scene {
         };
         profiles_png(path, &title, "x (m)", &panels, (1400, 1500))
     }
-}
-
-/// The values of `PLANE_FIELDS[k]` in every cell of a 2D snapshot.
-fn plane_field(snap: &PlaneSnapshot, k: usize) -> Vec<f64> {
-    type Derived = fn(&(Profile<f64>, f64)) -> f64;
-    const DERIVED: [Derived; 8] = [
-        |c| c.0.alpha,
-        |c| c.0.rho,
-        |c| c.0.u,
-        |c| c.0.v,
-        |c| c.0.p,
-        |c| c.0.sigma11,
-        |c| c.1,
-        |c| c.0.sigma12,
-    ];
-    snap.profiles.iter().map(DERIVED[k]).collect()
-}
-
-/// Writes one 2D snapshot: the stored-state components, then the [`PLANE_FIELDS`] not
-/// already written, then the vector `velocity`.
-fn write_plane_vti(path: &Path, image: &ImageGrid, snap: &PlaneSnapshot) -> Result<()> {
-    let names = snap.states.names;
-    let values: Vec<(&str, Vec<f64>)> = PLANE_FIELDS
-        .iter()
-        .enumerate()
-        .filter(|(_, name)| !names.contains(name))
-        .map(|(k, name)| (*name, plane_field(snap, k)))
-        .collect();
-    let velocity: Vec<[f64; 2]> = snap.profiles.iter().map(|c| [c.0.u, c.0.v]).collect();
-    let mut fields: Vec<(&str, Field<'_>)> = names
-        .iter()
-        .zip(&snap.states.values)
-        .map(|(name, v)| (*name, Field::Scalar(v)))
-        .collect();
-    fields.extend(values.iter().map(|(name, v)| (*name, Field::Scalar(v))));
-    fields.push(("velocity", Field::Vector(&velocity)));
-    write_vti_fields(path, image, Some(snap.time), &fields)
 }
 
 /// A progress bar for a long run: time, step, elapsed and estimated time left, drawn on

@@ -28,7 +28,7 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use solidfluid::geometry::{Shape, coverage};
-use solidfluid::model::{GhostFluid, Model, SolidFluid, Wall};
+use solidfluid::model::{GhostFluid, SolidFluid, Wall};
 use solidfluid::output::PvdSeries;
 use solidfluid::plot::{ColourScale, FieldMap, MapOptions, field_map_png};
 use solidfluid::relax::{ImpactRelaxations, impact_relaxations};
@@ -42,16 +42,16 @@ use solidfluid::{Fluid, Result, Solid, presets};
 
 #[path = "common/args.rs"]
 mod args;
+#[path = "common/copper_air.rs"]
+mod copper_air;
 #[path = "common/fields.rs"]
 mod fields;
 use args::{Flags, unknown};
+use copper_air::cell;
 use fields::write_fields;
 
 const SIDE: f64 = 0.7;
 const EPS: f64 = 1e-4;
-const P0: f64 = 1e5;
-const RHO_CU: f64 = 8900.0;
-const RHO_AIR: f64 = 1.0;
 const SPEED: f64 = 800.0;
 const PROJECTILE_R: f64 = 0.05;
 const RING: (f64, f64) = (0.251, 0.4);
@@ -107,14 +107,7 @@ fn simulation(o: &Options) -> Result<Sim> {
     let states = fp
         .iter()
         .zip(&fd)
-        .map(|(&a, &b)| {
-            let solid = (a + b).clamp(EPS, 1.0 - EPS);
-            let u = SPEED * RHO_CU * a / (RHO_CU * solid + RHO_AIR * (1.0 - solid));
-            let w = nalgebra::SVector::from([
-                solid, RHO_CU, RHO_AIR, u, 0.0, P0, P0, 1.0, 0.0, 0.0, 1.0, 1.0,
-            ]);
-            Ok(model.state(&model.local(&w)?))
-        })
+        .map(|(&a, &b)| cell(&model, a + b, a, SPEED, EPS))
         .collect::<Result<Vec<_>>>()?;
     let relax = impact_relaxations();
     let settings = PlaneSettings {

@@ -35,6 +35,8 @@ use solidfluid::{Error, Result};
 
 #[path = "common/args.rs"]
 mod args;
+#[path = "common/copper_air.rs"]
+mod copper_air;
 #[path = "common/plate.rs"]
 mod plate;
 use args::{Flags, unknown};

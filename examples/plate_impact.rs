@@ -35,13 +35,16 @@ use solidfluid::scheme::{Safety, TimeStepping};
 
 #[path = "common/args.rs"]
 mod args;
+#[path = "common/copper_air.rs"]
+mod copper_air;
 #[path = "common/fields.rs"]
 mod fields;
 use fields::write_fields;
 #[path = "common/plate.rs"]
 mod plate;
 use args::{Flags, unknown};
-use plate::{CONTACT, RHO_CU, SIDE, SPEED, Sim};
+use copper_air::RHO_CU;
+use plate::{CONTACT, SIDE, SPEED, Sim};
 
 const TIMES: [f64; 4] = [83e-6, 280e-6, 495e-6, 1.1e-3];
 

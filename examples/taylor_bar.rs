@@ -64,7 +64,7 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use solidfluid::geometry::{Shape, coverage};
-use solidfluid::model::{GhostFluid, Model, SolidFluid, Wall};
+use solidfluid::model::{GhostFluid, SolidFluid, Wall};
 use solidfluid::output::PvdSeries;
 use solidfluid::plot::{
     ColourScale, Curve, FieldMap, MapOptions, Panel, field_map_png, profiles_png,
@@ -80,9 +80,12 @@ use solidfluid::{Fluid, Result, Solid, presets};
 
 #[path = "common/args.rs"]
 mod args;
+#[path = "common/copper_air.rs"]
+mod copper_air;
 #[path = "common/fields.rs"]
 mod fields;
 use args::{Flags, unknown};
+use copper_air::{RHO_CU, cell};
 use fields::write_fields;
 
 const LENGTH: f64 = 35e-3;
@@ -90,9 +93,6 @@ const RADIUS: f64 = 15e-3;
 const ROD_L: f64 = 32.4e-3;
 const ROD_R: f64 = 3.2e-3;
 const SPEED: f64 = 227.0;
-const P0: f64 = 1e5;
-const RHO_CU: f64 = 8900.0;
-const RHO_AIR: f64 = 1.0;
 const REST: f64 = 5.0;
 const INTERFACE: f64 = 2000.0;
 const TIMES: [f64; 5] = [2.5e-6, 20e-6, 40e-6, 80e-6, 100e-6];
@@ -160,14 +160,7 @@ fn simulation(o: &Options) -> Result<Sim> {
     let rod = Shape::rectangle([0.0, ROD_L], [0.0, ROD_R])?;
     let states = coverage(&rod, [0.0, 0.0], h, [nx, ny], 4)?
         .iter()
-        .map(|&f| {
-            let a = f.clamp(o.residual, 1.0 - o.residual);
-            let u = -SPEED * RHO_CU * f / (RHO_CU * a + RHO_AIR * (1.0 - a));
-            let w = nalgebra::SVector::from([
-                a, RHO_CU, RHO_AIR, u, 0.0, P0, P0, 1.0, 0.0, 0.0, 1.0, 1.0,
-            ]);
-            Ok(model.state(&model.local(&w)?))
-        })
+        .map(|&f| cell(&model, f, f, -SPEED, o.residual))
         .collect::<Result<Vec<_>>>()?;
     let relax = impact_relaxations();
     let axis = Boundary::Wall(Wall::Slip);

@@ -1,10 +1,11 @@
 //! The paper's plane plate-impact scene (Favrie & Gavrilyuk 2012, §6.2; model spec §8.2),
 //! shared by `plate_impact` (one process) and `mpi_plate_impact` (over MPI ranks): a
 //! copper square projectile, 0.1 m wide, at 800 m/s hits a copper plate 0.5 m long and
-//! 0.1 m thick across a 1 mm gap, in air, in a 0.7 m × 0.7 m box.
+//! 0.1 m thick across a 1 mm gap, in air, in a 0.7 m × 0.7 m box. The example that
+//! includes it includes `copper_air.rs` as `copper_air` too.
 #![allow(dead_code)]
 
-use nalgebra::SVector;
+use crate::copper_air::cell;
 use solidfluid::geometry::{Shape, coverage};
 use solidfluid::model::{GhostFluid, Model, SolidFluid};
 use solidfluid::relax::{ImpactRelaxations, impact_relaxations};
@@ -19,12 +20,6 @@ use solidfluid::{Fluid, Result, Solid, presets};
 pub const SIDE: f64 = 0.7;
 /// Residual volume fraction of the phase absent from a cell.
 pub const EPS: f64 = 1e-4;
-/// Initial pressure everywhere (Pa).
-pub const P0: f64 = 1e5;
-/// Copper's density (kg/m³).
-pub const RHO_CU: f64 = 8900.0;
-/// Air's density (kg/m³).
-pub const RHO_AIR: f64 = 1.0;
 /// The projectile's speed (m/s).
 pub const SPEED: f64 = 800.0;
 /// The plate's impacted face, `x` (m).
@@ -71,16 +66,7 @@ pub fn scene(
     let states = fp
         .iter()
         .zip(&fq)
-        .map(|(&a, &b)| {
-            let solid = (a + b).clamp(EPS, 1.0 - EPS);
-            // Mass-weighted velocity of the cell's content.
-            let mass = RHO_CU * solid + RHO_AIR * (1.0 - solid);
-            let u = RHO_CU * a * SPEED / mass;
-            let w = SVector::from([
-                solid, RHO_CU, RHO_AIR, u, 0.0, P0, P0, 1.0, 0.0, 0.0, 1.0, 1.0,
-            ]);
-            Ok(model.state(&model.local(&w)?))
-        })
+        .map(|(&a, &b)| cell(&model, a + b, a, SPEED, EPS))
         .collect::<Result<Vec<_>>>()?;
     let settings = PlaneSettings {
         reconstruction: Reconstruction::Muscl(Limiter::Minmod),

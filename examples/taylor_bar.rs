@@ -248,17 +248,22 @@ struct Measures {
     radius: Vec<f64>,
 }
 
+/// The mixture density of every cell (row-major, kg/m³).
+fn mixture_density(sim: &Sim) -> Result<Vec<f64>> {
+    Ok(sim.profiles()?.iter().map(|r| r.0.rho).collect())
+}
+
 /// Taylor's formula `sigma_Y = rho U^2 (L - X) / (2 (L - L1) ln(L / X))` (Pa).
 fn taylor_yield(l1: f64, x: f64) -> f64 {
     RHO_CU * SPEED * SPEED * (ROD_L - x) / (2.0 * (ROD_L - l1) * (ROD_L / x).ln())
 }
 
 impl Measures {
-    /// Measures `sim`, whose columns held the solid mass per unit length `m0` at the start.
-    fn new(sim: &Sim, m0: f64) -> Result<Self> {
+    /// Measures `sim`, with its mixture densities `rho` (row-major), whose columns held
+    /// the solid mass per unit length `m0` at the start.
+    fn new(sim: &Sim, rho: &[f64], m0: f64) -> Self {
         let g = sim.grid();
         let (nx, ny) = g.cells();
-        let rho: Vec<f64> = sim.profiles()?.iter().map(|r| r.0.rho).collect();
         let l1 = last_crossing(&rho[..nx], INTERFACE, |i| g.x.centre(i)).unwrap_or(0.0);
         let radius: Vec<f64> = (0..nx)
             .map(|i| {
@@ -276,13 +281,13 @@ impl Measures {
             l1 - x_b
         };
         let tolerance = 2.0 * g.y.dx();
-        Ok(Measures {
+        Measures {
             l1,
             x_mass: undeformed(&|i| compression[i] > DEFORMED),
             x_contour: undeformed(&|i| radius[i] > ROD_R + tolerance),
             compression,
             radius,
-        })
+        }
     }
 
     /// Taylor's yield strength with the mass measure of `X` (Pa).
@@ -363,7 +368,7 @@ fn write_output(sim: &Sim, m0: f64, out: &Path, k: usize, series: &mut PvdSeries
             size,
         },
     )?;
-    let m = Measures::new(sim, m0)?;
+    let m = Measures::new(sim, &rho, m0);
     // The rod and 1 mm beyond its end; the compression clipped to -10..25 % (the wall's
     // end reaches 250 %) so that the threshold's neighbourhood shows.
     let shown = (0..nx).take_while(|&i| g.x.centre(i) < m.l1 + 1e-3).count();
@@ -462,7 +467,7 @@ fn main() -> Result<()> {
             write_output(&sim, m0, &o.out, k, &mut series)?;
             k += 1;
             let wall_s = start.elapsed().as_secs_f64();
-            let m = Measures::new(&sim, m0)?;
+            let m = Measures::new(&sim, &mixture_density(&sim)?, m0);
             println!("at rest, the first radial rows at x = L1/2:");
             print_axis_rows(&sim, m.l1)?;
             rest = Some((sim.time(), solid_velocity(&sim), wall_s, m));
@@ -493,7 +498,7 @@ fn main() -> Result<()> {
         );
         return Err(e);
     }
-    let end = Measures::new(&sim, m0)?;
+    let end = Measures::new(&sim, &mixture_density(&sim)?, m0);
     report("at the end", sim.time(), solid_velocity(&sim), &end, dr);
     let (t_rest, wall_rest, m) = match rest {
         Some((t, u, w, m)) => {

@@ -408,6 +408,10 @@ proptest! {
         let (ra, rb, rc, rd) = svd.compose(s1, s2);
         let err = ((ra - a).powi(2) + (rb - b).powi(2) + (rc - c).powi(2) + (rd - d).powi(2)).sqrt();
         prop_assert!(err <= 1e-14 * n, "error {err:e} of norm {n:e}: {svd:?}");
+        // The angles, which `compose` does not use: R(phi) diag(s1, s2) R(theta) is the matrix.
+        let m = rot(svd.phi()) * Matrix2::new(s1, 0.0, 0.0, s2) * rot(svd.theta());
+        let err = (m - Matrix2::new(a, b, c, d)).norm();
+        prop_assert!(err <= 1e-14 * n, "angles: error {err:e} of norm {n:e}: {svd:?}");
         prop_assert!(s1 >= s2.abs(), "{svd:?}");
         let det = a * d - b * c;
         prop_assert!((s1 * s2 - det).abs() <= 1e-14 * n * n, "s1 s2 = {} vs det {det}", s1 * s2);

@@ -123,15 +123,29 @@ impl<T: Real> PlasticRelaxation<T> {
 
 /// The closed-form SVD of a 2×2 matrix `[[a, b], [c, d]] = R(phi) diag(s1, s2) R(theta)`,
 /// with `R(x) = [[cos x, -sin x], [sin x, cos x]]` and `s1 >= |s2|` (`s2 < 0` iff the
-/// determinant is negative).
+/// determinant is negative), held without angles.
+///
+/// Every 2×2 matrix is the sum of a scaled rotation and a scaled reflection,
+///
+/// ```text
+/// [[a, b], [c, d]] = [[e, -h], [h, e]] + [[f, g], [g, -f]],
+/// e = (a + d)/2,  f = (a - d)/2,  g = (c + b)/2,  h = (c - b)/2,
+/// ```
+///
+/// with `[[e, -h], [h, e]] = q R(phi + theta)`, `q = hypot(e, h) = (s1 + s2)/2`, and
+/// `[[f, g], [g, -f]] = r R(phi) diag(1, -1) R(theta)`, `r = hypot(f, g) = (s1 - s2)/2`.
+/// So `R(phi) diag(s1', s2') R(theta)` for new values is the same sum with the rotation
+/// scaled by `(s1' + s2')/(2q)` and the reflection by `(s1' - s2')/(2r)`
+/// ([`Svd2::compose`]): no angle, sine or cosine is needed. Where `q` (or `r`) is zero
+/// its angle is taken as zero, as `atan2(0, 0) = 0` would.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Svd2<T> {
     /// Singular values `(s1, s2)`.
     pub values: (T, T),
-    /// Left rotation angle `phi`.
-    pub phi: T,
-    /// Right rotation angle `theta`.
-    pub theta: T,
+    /// The rotation part `(e, h)` and its norm `q`.
+    rotation: (T, T, T),
+    /// The reflection part `(f, g)` and its norm `r`.
+    reflection: (T, T, T),
 }
 
 impl<T: Real> Svd2<T> {
@@ -146,25 +160,46 @@ impl<T: Real> Svd2<T> {
         );
         let q = e.hypot(h);
         let r = f.hypot(g);
-        let (a1, a2) = (g.atan2(f), h.atan2(e));
         Svd2 {
             values: (q + r, q - r),
-            phi: half * (a2 + a1),
-            theta: half * (a2 - a1),
+            rotation: (e, h, q),
+            reflection: (f, g, r),
         }
+    }
+
+    /// Left rotation angle `phi` (rad).
+    pub fn phi(&self) -> T {
+        let (a1, a2) = self.angles();
+        T::lit(0.5) * (a2 + a1)
+    }
+
+    /// Right rotation angle `theta` (rad).
+    pub fn theta(&self) -> T {
+        let (a1, a2) = self.angles();
+        T::lit(0.5) * (a2 - a1)
+    }
+
+    /// `(phi - theta, phi + theta)`.
+    fn angles(&self) -> (T, T) {
+        let ((e, h, _), (f, g, _)) = (self.rotation, self.reflection);
+        (g.atan2(f), h.atan2(e))
     }
 
     /// `R(phi) diag(s1, s2) R(theta)` as `(a, b, c, d)`.
     pub fn compose(&self, s1: T, s2: T) -> (T, T, T, T) {
-        let (cp, sp) = (self.phi.cos(), self.phi.sin());
-        let (ct, st) = (self.theta.cos(), self.theta.sin());
-        // R(phi) diag(s1, s2) = [[s1 cp, -s2 sp], [s1 sp, s2 cp]]; times R(theta).
-        (
-            s1 * cp * ct - s2 * sp * st,
-            -s1 * cp * st - s2 * sp * ct,
-            s1 * sp * ct + s2 * cp * st,
-            -s1 * sp * st + s2 * cp * ct,
-        )
+        let half = T::lit(0.5);
+        // A part `(x, y)` of norm `n` rescaled to norm `|s|`; `(s, 0)` where it is zero.
+        let scaled = |(x, y, n): (T, T, T), s: T| {
+            if n > T::zero() {
+                let k = s / n;
+                (x * k, y * k)
+            } else {
+                (s, T::zero())
+            }
+        };
+        let (e, h) = scaled(self.rotation, half * (s1 + s2));
+        let (f, g) = scaled(self.reflection, half * (s1 - s2));
+        (e + f, g - h, g + h, e - f)
     }
 }
 

@@ -156,33 +156,34 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> SolidFluid<T, E, S> {
         Ok(w)
     }
 
-    /// The primitive variables of a stored state with the solid's specific shear energy
-    /// and deviator, from one evaluation of the shear energy (the errors of
-    /// [`Model::prim`]).
+    /// The primitive variables of a stored state with the solid's deviator and the
+    /// phases' full specific energies `(e_s, e_g)`, from one evaluation of the shear
+    /// energy (the errors of [`Model::prim`]).
     fn prim_with_shear(
         &self,
         s: &SVector<T, 13>,
-    ) -> Result<(SVector<T, 12>, T, PlaneDeviator<T>), StateError> {
+    ) -> Result<PrimWithShear<T>, StateError> {
         let mut w = Self::unpressured_prim(s)?;
         let (ee, dev) = self
             .solid
             .shear()
             .plane_energy_and_stress(w[1], &Self::finger(&w));
-        self.set_pressures(&mut w, s, ee)?;
-        Ok((w, ee, dev))
+        let energies = self.set_pressures(&mut w, s, ee)?;
+        Ok((w, dev, energies))
     }
 
     /// The phase pressures of stored state `s` into `w`, given the solid's specific shear
-    /// energy `ee`.
+    /// energy `ee`; returns the phases' full specific energies `(e_s, e_g)`.
     fn set_pressures(
         &self,
         w: &mut SVector<T, 12>,
         s: &SVector<T, 13>,
         ee: T,
-    ) -> Result<(), StateError> {
-        w[5] = phase_pressure(self.solid.eos(), "p_s", w[1], s[11] / s[0] - ee)?;
-        w[6] = phase_pressure(self.fluid.eos(), "p_g", w[2], s[12] / s[1])?;
-        Ok(())
+    ) -> Result<[T; 2], StateError> {
+        let (es, eg) = (s[11] / s[0], s[12] / s[1]);
+        w[5] = phase_pressure(self.solid.eos(), "p_s", w[1], es - ee)?;
+        w[6] = phase_pressure(self.fluid.eos(), "p_g", w[2], eg)?;
+        Ok([es, eg])
     }
 
     /// The checks of [`Model::local`] on primitive variables.
@@ -204,45 +205,68 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> SolidFluid<T, E, S> {
     fn assemble(&self, w: &SVector<T, 12>, ee: T, dev: &PlaneDeviator<T>) -> SolidFluidLocal<T> {
         let (a_s, rs, rg, u, v, ps, pg) = (w[0], w[1], w[2], w[3], w[4], w[5], w[6]);
         let (eos_s, eos_g) = (self.solid.eos(), self.fluid.eos());
-        let (cs_sq, cg_sq) = (eos_s.sound_speed_sq(rs, ps), eos_g.sound_speed_sq(rg, pg));
-        let a_g = T::one() - a_s;
-        let (ms, mg) = (a_s * rs, a_g * rg);
+        let (ms, mg) = (a_s * rs, (T::one() - a_s) * rg);
         let rho = ms + mg;
         let es = eos_s.internal_energy(rs, ps) + ee;
         let eg = eos_g.internal_energy(rg, pg);
         let energy = (ms * es + mg * eg) / rho + T::lit(0.5) * (u * u + v * v);
+        let state = SVector::from([
+            ms,
+            mg,
+            rho * u,
+            rho * v,
+            rho * energy,
+            a_s,
+            w[7],
+            w[9],
+            w[8],
+            w[10],
+            w[11],
+            ms * es,
+            mg * eg,
+        ]);
+        self.finish(w, dev, state, [es, eg], energy)
+    }
+
+    /// The local state of checked primitive variables `w`, with the solid deviator `dev`,
+    /// the stored state `state` they stand for (its total energy that of the phases),
+    /// the phases' full specific energies and the mixture specific total energy: adds
+    /// the sound speed and the mixture stresses.
+    fn finish(
+        &self,
+        w: &SVector<T, 12>,
+        dev: &PlaneDeviator<T>,
+        state: SVector<T, 13>,
+        phase_energy: [T; 2],
+        energy: T,
+    ) -> SolidFluidLocal<T> {
+        let (a_s, rs, rg, ps, pg) = (w[0], w[1], w[2], w[5], w[6]);
+        let (eos_s, eos_g) = (self.solid.eos(), self.fluid.eos());
+        let (cs_sq, cg_sq) = (eos_s.sound_speed_sq(rs, ps), eos_g.sound_speed_sq(rg, pg));
+        let (ms, mg) = (state[0], state[1]);
+        let rho = ms + mg;
         let mu = self.solid.shear().shear_modulus();
         let cls2 = cs_sq + T::lit(4.0 / 3.0) * mu / rs;
         let sound_speed = ((ms * cls2 + mg * cg_sq) / rho).sqrt();
         let (s11, s12) = (dev.s11, dev.s12);
         SolidFluidLocal {
             prim: *w,
-            state: SVector::from([
-                ms,
-                mg,
-                rho * u,
-                rho * v,
-                rho * energy,
-                a_s,
-                w[7],
-                w[9],
-                w[8],
-                w[10],
-                w[11],
-                ms * es,
-                mg * eg,
-            ]),
+            state,
             rho,
             energy,
             sound_speed,
-            sigma11: a_s * (s11 - ps) - a_g * pg,
+            sigma11: a_s * (s11 - ps) - (T::one() - a_s) * pg,
             sigma12: a_s * s12,
-            phase_energy: [es, eg],
+            phase_energy,
             s11,
             s12,
         }
     }
 }
+
+/// Primitive variables, solid deviator and the phases' full specific energies
+/// `(e_s, e_g)` of a stored state.
+type PrimWithShear<T> = (SVector<T, 12>, PlaneDeviator<T>, [T; 2]);
 
 /// Local state of [`SolidFluid`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -327,12 +351,21 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> Model<T> for SolidFluid<T, E, S
 
     /// One evaluation of the shear energy and deviator serves both the solid pressure
     /// and the stresses.
+    ///
+    /// The masses, momenta, cobasis and phase energies are those of `s` (not recomputed
+    /// from the primitive variables); the total energy is that of the phases, as from
+    /// [`Model::local`].
     fn local_of_state(&self, s: &Self::State) -> Result<Self::Local, StateError> {
-        let (w, ee, dev) = self.prim_with_shear(s)?;
+        let (w, dev, [es, eg]) = self.prim_with_shear(s)?;
         // What `local` checks besides is implied here: positive finite phase densities
         // and admissible pressures by `set_pressures`, finite cobasis entries by the
         // finite `det E`.
-        Ok(self.assemble(&w, ee, &dev))
+        let rho = s[0] + s[1];
+        let (u, v) = (w[3], w[4]);
+        let energy = (s[11] + s[12]) / rho + T::lit(0.5) * (u * u + v * v);
+        let mut state = *s;
+        state[4] = rho * energy;
+        Ok(self.finish(&w, &dev, state, [es, eg], energy))
     }
 
     #[inline]
@@ -378,7 +411,7 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> Model<T> for SolidFluid<T, E, S
         &self,
         s: &Self::State,
     ) -> Result<(Self::State, Self::State), StateError> {
-        let (w, _, dev) = self.prim_with_shear(s)?;
+        let (w, dev, _) = self.prim_with_shear(s)?;
         Ok(Self::coefficients(&w, dev.s11, dev.s12))
     }
 

@@ -312,11 +312,14 @@ fn hancock<T: Real, M: Model<T>>(
     let corr =
         (model.flux(&lm) - model.flux(&lp) + h * (mm.u - mp.u) + k * (mm.v - mp.v)) * half_step;
     let (vm, vp) = (model.state(&lm) + corr, model.state(&lp) + corr);
-    let (Ok(lm), Ok(lp)) = (model.local_of_state(&vm), model.local_of_state(&vp)) else {
-        return false;
-    };
-    *minus = lm;
-    *plus = lp;
+    // Written straight into the face-state buffers (their contents do not matter when
+    // the cell is not flagged), which saves a copy of each local state.
+    for (v, out) in [(&vm, minus), (&vp, plus)] {
+        match model.local_of_state(v) {
+            Ok(l) => *out = l,
+            Err(_) => return false,
+        }
+    }
     if let Ok(hk) = model.nonconservative_of_state(&((vm + vp) * half)) {
         *coeffs = hk;
     }
@@ -332,7 +335,7 @@ pub(crate) fn relax_remembering<T: Real, M: Model<T>, R, X: Relaxation<T, M>>(
     (inputs, results): MemoSlices<'_, M::State, M::State>,
 ) -> Result<(), (usize, StateError)> {
     for (i, s) in states.iter_mut().enumerate() {
-        *s = recall(s, (&mut inputs[i], &mut results[i]), |input| {
+        *s = *recall(s, (&mut inputs[i], &mut results[i]), |input| {
             let mut out = *input;
             num.relaxation.relax(num.model, &mut out, dt).map(|()| out)
         })
@@ -370,7 +373,8 @@ pub(crate) fn validate<T: Real, M: Model<T>>(
                     model.local_of_state(s)
                 })
                 .map_err(|e| (i, e))?;
-                out.push(local);
+                // Copied once, from the memo into `out` (`push(*local)` copies twice).
+                out.extend_from_slice(std::slice::from_ref(local));
             }
         }
         None => {

@@ -44,21 +44,20 @@ impl<S: Copy, O: Copy> Memo<S, O> {
 }
 
 /// The result for `input`: the remembered one if `input` is bit for bit the last input,
-/// otherwise `compute(input)`, remembered if it succeeds.
+/// otherwise `compute(input)`, remembered if it succeeds. Returned by reference to the
+/// memo's entry, so that a caller copies a large result once, where it needs it.
 #[inline]
-pub(crate) fn recall<T: Real, S: Vector<T>, O: Copy, E>(
+pub(crate) fn recall<'a, T: Real, S: Vector<T>, O: Copy, E>(
     input: &S,
-    (last_input, last_result): (&mut S, &mut O),
+    (last_input, last_result): (&mut S, &'a mut O),
     compute: impl FnOnce(&S) -> Result<O, E>,
-) -> Result<O, E> {
+) -> Result<&'a O, E> {
     // A NaN first component marks a fresh entry: such an input is never recalled.
-    if same_bits(input, last_input) && !input[0].is_nan() {
-        return Ok(*last_result);
+    if !same_bits(input, last_input) || input[0].is_nan() {
+        *last_result = compute(input)?;
+        *last_input = *input;
     }
-    let result = compute(input)?;
-    *last_input = *input;
-    *last_result = result;
-    Ok(result)
+    Ok(last_result)
 }
 
 /// Whether two states are equal bit for bit (`==` would take `-0.0` for `0.0`, and the

@@ -966,7 +966,7 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
         let items = states
             .par_iter()
             .zip(inputs.par_iter_mut().zip(results.par_iter_mut()))
-            .map(|(s, last)| recall(s, last, |s| model.local_of_state(s)).ok());
+            .map(|(s, last)| recall(s, last, |s| model.local_of_state(s)).ok().copied());
         let locals = collect_all(items).ok_or_else(|| self.first_error(states, axis, t_new));
         self.agree(axis, locals)
     }
@@ -1150,7 +1150,7 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
             .par_iter_mut()
             .zip(inputs.par_iter_mut().zip(results.par_iter_mut()))
             .map(|(s, last)| match recall(s, last, convert) {
-                Ok(l) => Ok(l),
+                Ok(l) => Ok(*l),
                 Err(_) => {
                     let mut fixed = *s;
                     relax(&num, std::slice::from_mut(&mut fixed), T::zero())

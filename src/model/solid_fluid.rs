@@ -159,10 +159,7 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> SolidFluid<T, E, S> {
     /// The primitive variables of a stored state with the solid's deviator and the
     /// phases' full specific energies `(e_s, e_g)`, from one evaluation of the shear
     /// energy (the errors of [`Model::prim`]).
-    fn prim_with_shear(
-        &self,
-        s: &SVector<T, 13>,
-    ) -> Result<PrimWithShear<T>, StateError> {
+    fn prim_with_shear(&self, s: &SVector<T, 13>) -> Result<PrimWithShear<T>, StateError> {
         let mut w = Self::unpressured_prim(s)?;
         let (ee, dev) = self
             .solid
@@ -252,11 +249,9 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> SolidFluid<T, E, S> {
         SolidFluidLocal {
             prim: *w,
             state,
-            rho,
             energy,
             sound_speed,
             sigma11: a_s * (s11 - ps) - (T::one() - a_s) * pg,
-            sigma12: a_s * s12,
             phase_energy,
             s11,
             s12,
@@ -269,15 +264,18 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> SolidFluid<T, E, S> {
 type PrimWithShear<T> = (SVector<T, 12>, PlaneDeviator<T>, [T; 2]);
 
 /// Local state of [`SolidFluid`].
+///
+/// 32 numbers: the mixture density `alpha_s rho_s + alpha_g rho_g` and shear stress
+/// `alpha_s S_12`, one operation each from the fields, are not stored. The schemes copy
+/// several local states per cell and sweep, and at 256 bytes (f64) the C library's
+/// `memcpy` takes 29 instructions for one, against 52 at the 272 bytes of 34 numbers.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SolidFluidLocal<T> {
     prim: SVector<T, 12>,
     state: SVector<T, 13>,
-    rho: T,
     energy: T,
     sound_speed: T,
     sigma11: T,
-    sigma12: T,
     /// Full specific energies `(e_s, e_g)`.
     phase_energy: [T; 2],
     /// Solid deviator `S_11, S_12`.
@@ -294,6 +292,18 @@ impl<T: Real> SolidFluidLocal<T> {
     /// Solid deviatoric stresses `(S_11, S_12)` (Pa).
     pub fn solid_deviator(&self) -> (T, T) {
         (self.s11, self.s12)
+    }
+
+    /// Mixture density `rho` (kg m⁻³).
+    #[inline]
+    fn rho(&self) -> T {
+        self.state[0] + self.state[1]
+    }
+
+    /// Mixture shear stress `sigma_12 = alpha_s S_12` (Pa).
+    #[inline]
+    fn sigma12(&self) -> T {
+        self.prim[0] * self.s12
     }
 }
 
@@ -381,11 +391,11 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> Model<T> for SolidFluid<T, E, S
     #[inline]
     fn mechanics(&self, l: &Self::Local) -> Mechanics<T> {
         Mechanics {
-            rho: l.rho,
+            rho: l.rho(),
             u: l.prim[3],
             v: l.prim[4],
             sigma11: l.sigma11,
-            sigma12: l.sigma12,
+            sigma12: l.sigma12(),
             energy: l.energy,
             sound_speed: l.sound_speed,
         }
@@ -450,7 +460,7 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> Model<T> for SolidFluid<T, E, S
             pg,
         );
         let (ms, mg) = (l.state[0] * r, l.state[1] * r);
-        let rho = l.rho * r;
+        let rho = l.rho() * r;
         SVector::from([
             ms,
             mg,
@@ -505,8 +515,8 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> Model<T> for SolidFluid<T, E, S
         let mut out = *l;
         out.energy = l.energy + T::lit(0.5) * (v * v - l.prim[4] * l.prim[4]);
         out.prim[4] = v;
-        out.state[3] = l.rho * v;
-        out.state[4] = l.rho * out.energy;
+        out.state[3] = l.rho() * v;
+        out.state[4] = l.rho() * out.energy;
         out
     }
 
@@ -524,12 +534,12 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> Model<T> for SolidFluid<T, E, S
         let a_s = l.prim[0];
         Profile {
             alpha: a_s,
-            rho: l.rho,
+            rho: l.rho(),
             u: l.prim[3],
             v: l.prim[4],
             p: a_s * l.prim[5] + (T::one() - a_s) * l.prim[6],
             sigma11: l.sigma11,
-            sigma12: l.sigma12,
+            sigma12: l.sigma12(),
         }
     }
 
@@ -553,7 +563,7 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> Model<T> for SolidFluid<T, E, S
             .shear()
             .plane_energy_and_stress(rs, &Self::finger(w));
         let (s11, s33) = (dev.s11, dev.s33);
-        let mut s = two_phase_axisymmetric_source(flux, l.rho * u * u + a_s * (s33 - s11));
+        let mut s = two_phase_axisymmetric_source(flux, l.rho() * u * u + a_s * (s33 - s11));
         s[10] = -flux[10];
         s[11] = -flux[11] - a_s * (ps - s33) * u;
         s[12] = -flux[12] - (T::one() - a_s) * pg * u;

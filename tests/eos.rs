@@ -55,6 +55,10 @@ proptest! {
         // p + gamma p_inf (about 1e-16 / 1e-6 relative).
         let tol = 1e-8 * (p.abs() + eos.gamma() * eos.p_inf()) / rho;
         prop_assert!((c2_fd - c2).abs() <= tol, "c2 {c2} vs {c2_fd}");
+        // The bulk modulus K = rho c^2 by the same identity (its closed form has no
+        // division by rho).
+        let k = eos.bulk_modulus(rho, p);
+        prop_assert!((k - rho * c2_fd).abs() <= tol * rho, "K {k} vs rho c2 {}", rho * c2_fd);
     }
 
     /// The isentrope through (rho, p) has slope c^2 and obeys de = p/rho^2 drho.

@@ -88,6 +88,16 @@ pub trait HydroEos<T: Real>: Copy + Debug + PartialEq + Send + Sync + 'static {
     /// Pressure at density `rho` on the isentrope through `(rho_ref, p_ref)`.
     fn isentropic_pressure(&self, rho_ref: T, p_ref: T, rho: T) -> T;
 
+    /// Isentropic bulk modulus `K = rho c^2` (Pa) at `(rho, p)`. Mixtures add
+    /// `alpha_k K_k` and divide once by the mixture density (`sum_k Y_k c_k^2 =
+    /// sum_k alpha_k K_k / rho`), where adding `Y_k c_k^2` takes a division per phase.
+    /// The default multiplies [`HydroEos::sound_speed_sq`] back; override it where `K`
+    /// has a closed form.
+    #[inline]
+    fn bulk_modulus(&self, rho: T, p: T) -> T {
+        rho * self.sound_speed_sq(rho, p)
+    }
+
     /// Sound speed `c` (m s⁻¹); `NaN` for an inadmissible state.
     #[inline]
     fn sound_speed(&self, rho: T, p: T) -> T {

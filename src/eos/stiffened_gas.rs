@@ -77,6 +77,12 @@ impl<T: Real> HydroEos<T> for StiffenedGas<T> {
         self.gamma * (p + self.p_inf) / rho
     }
 
+    /// `K = gamma (p + p_inf)`, without the density.
+    #[inline]
+    fn bulk_modulus(&self, _rho: T, p: T) -> T {
+        self.gamma * (p + self.p_inf)
+    }
+
     #[inline]
     fn pressure_floor(&self, _rho: T) -> T {
         -self.p_inf

@@ -238,20 +238,21 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> SolidFluid<T, E, S> {
         energy: T,
     ) -> SolidFluidLocal<T> {
         let (a_s, rs, rg, ps, pg) = (w[0], w[1], w[2], w[5], w[6]);
-        let (eos_s, eos_g) = (self.solid.eos(), self.fluid.eos());
-        let (cs_sq, cg_sq) = (eos_s.sound_speed_sq(rs, ps), eos_g.sound_speed_sq(rg, pg));
-        let (ms, mg) = (state[0], state[1]);
-        let rho = ms + mg;
+        let a_g = T::one() - a_s;
+        // c^2 = Y_s (c_s^2 + 4/3 mu/rho_s) + Y_g c_g^2
+        //     = (alpha_s (K_s + 4/3 mu) + alpha_g K_g)/rho: one division, not four.
         let mu = self.solid.shear().shear_modulus();
-        let cls2 = cs_sq + T::lit(4.0 / 3.0) * mu / rs;
-        let sound_speed = ((ms * cls2 + mg * cg_sq) / rho).sqrt();
+        let k_s = self.solid.eos().bulk_modulus(rs, ps) + T::lit(4.0 / 3.0) * mu;
+        let k_g = self.fluid.eos().bulk_modulus(rg, pg);
+        let rho = state[0] + state[1];
+        let sound_speed = ((a_s * k_s + a_g * k_g) / rho).sqrt();
         let (s11, s12) = (dev.s11, dev.s12);
         SolidFluidLocal {
             prim: *w,
             state,
             energy,
             sound_speed,
-            sigma11: a_s * (s11 - ps) - (T::one() - a_s) * pg,
+            sigma11: a_s * (s11 - ps) - a_g * pg,
             phase_energy,
             s11,
             s12,

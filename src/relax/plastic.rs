@@ -317,8 +317,8 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> Relaxation<T, SolidFluid<T, E, 
                 "must be positive",
             ));
         }
-        let cbrt_x = x.cube_root();
-        let b = kappa.map(|k| k / cbrt_x);
+        let scale_b = x.inverse_cube_root();
+        let b = kappa.map(|k| k * scale_b);
         let mu_r = mu * (s[0] / s[5]) / model.solid().reference_density();
         let dev = principal_deviator(b, mu_r);
         let norm2 = dev[0] * dev[0] + dev[1] * dev[1] + dev[2] * dev[2];

@@ -56,7 +56,7 @@ impl<T: Real> QuadraticShear<T> {
     /// The entries `[a, b, c, d]` of `Gbar = G/(det G)^(1/3)` for a plane `G`.
     #[inline]
     fn plane_unimodular(g: &PlaneFinger<T>) -> [T; 4] {
-        let k = g.det().cube_root().recip();
+        let k = g.det().inverse_cube_root();
         let (g11, g12, g22, g33) = g.entries();
         [g11 * k, g12 * k, g22 * k, g33 * k]
     }

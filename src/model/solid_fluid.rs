@@ -147,7 +147,8 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> SolidFluid<T, E, S> {
         check_positive("alpha_g_rho_g", s[1])?;
         let (rs, rg) = (s[0] / a_s, s[1] / (T::one() - a_s));
         let rho = s[0] + s[1];
-        let (u, v) = (s[2] / rho, s[3] / rho);
+        let inv_rho = rho.recip();
+        let (u, v) = (s[2] * inv_rho, s[3] * inv_rho);
         check_finite("u", u)?;
         check_finite("v", v)?;
         let z = T::zero();

@@ -68,19 +68,21 @@ impl Hllc {
         (sl, sr): (T, T),
     ) -> (Star<T>, Star<T>) {
         let (ml, mr) = (l.rho * (l.u - sl), r.rho * (r.u - sr));
-        let u_star = (l.rho * l.u * l.u - l.sigma11 - r.rho * r.u * r.u + r.sigma11
+        // One division by `m_R - m_L` (= -(m_L - m_R)) serves all three.
+        let inv_dm = (mr - ml).recip();
+        let u_star = -(l.rho * l.u * l.u - l.sigma11 - r.rho * r.u * r.u + r.sigma11
             - sl * l.rho * l.u
             + sr * r.rho * r.u)
-            / (ml - mr);
-        let dm = mr - ml;
-        let sigma11 = (mr * l.sigma11 - ml * r.sigma11 + ml * mr * (r.u - l.u)) / dm;
+            * inv_dm;
+        let sigma11 = (mr * l.sigma11 - ml * r.sigma11 + ml * mr * (r.u - l.u)) * inv_dm;
         let sigma12 = if model.transmits_shear(left, right) {
-            (mr * l.sigma12 - ml * r.sigma12 + ml * mr * (r.v - l.v)) / dm
+            (mr * l.sigma12 - ml * r.sigma12 + ml * mr * (r.v - l.v)) * inv_dm
         } else {
             T::zero()
         };
         let star = |k: &Mechanics<T>, s: T, m: T| {
-            let v = k.v + (sigma12 - k.sigma12) / m;
+            let inv_m = m.recip();
+            let v = k.v + (sigma12 - k.sigma12) * inv_m;
             Star {
                 wave_speed: s,
                 u: u_star,
@@ -90,7 +92,7 @@ impl Hllc {
                 energy: (m * k.energy - k.sigma11 * k.u - k.sigma12 * k.v
                     + sigma11 * u_star
                     + sigma12 * v)
-                    / m,
+                    * inv_m,
                 compression: (s - k.u) / (s - u_star),
             }
         };

@@ -24,6 +24,9 @@ use nalgebra::Matrix3;
 pub struct QuadraticShear<T = f64> {
     mu: T,
     rho0: T,
+    /// `mu/rho0`, which scales both the energy and the stress: kept so that an
+    /// evaluation takes no division by the constants.
+    mu_over_rho0: T,
 }
 
 impl<T: Real> QuadraticShear<T> {
@@ -35,16 +38,28 @@ impl<T: Real> QuadraticShear<T> {
     pub fn new(mu: T, rho0: T) -> Result<Self> {
         check_param("mu", mu, mu >= T::zero(), "must be non-negative")?;
         check_param("rho0", rho0, rho0 > T::zero(), "must be positive")?;
-        Ok(QuadraticShear { mu, rho0 })
+        Ok(Self::of(mu, rho0))
+    }
+
+    fn of(mu: T, rho0: T) -> Self {
+        QuadraticShear {
+            mu,
+            rho0,
+            mu_over_rho0: mu / rho0,
+        }
+    }
+
+    /// `mu/(4 rho0)`, the factor of the energy (bit for bit `mu/(4 rho0)`: the factor
+    /// 1/4 is exact).
+    #[inline]
+    fn energy_factor(&self) -> T {
+        T::lit(0.25) * self.mu_over_rho0
     }
 
     /// Constructor for the crate's presets, whose constants are known to be valid.
     pub(crate) fn preset(mu: f64, rho0: f64) -> Self {
         debug_assert!(mu >= 0.0 && rho0 > 0.0);
-        QuadraticShear {
-            mu: T::lit(mu),
-            rho0: T::lit(rho0),
-        }
+        Self::of(T::lit(mu), T::lit(rho0))
     }
 
     /// The unimodular part `Gbar = G/(det G)^(1/3)`.
@@ -67,13 +82,13 @@ impl<T: Real> QuadraticShear<T> {
         // tr((Gbar - I)^2) = sum_ij d_ij d_ji (no symmetry assumed, so the finite-difference
         // derivative test can perturb single entries).
         let tr = (d * d).trace();
-        self.mu / (T::lit(4.0) * self.rho0) * tr
+        self.energy_factor() * tr
     }
 
     #[inline]
     fn stress_of_unimodular(&self, rho: T, gbar: &Matrix3<T>) -> Matrix3<T> {
         let gbar2 = gbar * gbar;
-        (deviator(&gbar2) - deviator(gbar)) * (-self.mu * rho / self.rho0)
+        (deviator(&gbar2) - deviator(gbar)) * (-self.mu_over_rho0 * rho)
     }
 }
 
@@ -104,7 +119,7 @@ impl<T: Real> ShearEnergy<T> for QuadraticShear<T> {
     fn plane_specific_energy(&self, g: &PlaneFinger<T>) -> T {
         let [a, b, c, d] = Self::plane_unimodular(g);
         let one = T::one();
-        self.mu / (T::lit(4.0) * self.rho0)
+        self.energy_factor()
             * ((a - one) * (a - one)
                 + T::lit(2.0) * b * b
                 + (c - one) * (c - one)
@@ -118,14 +133,14 @@ impl<T: Real> ShearEnergy<T> for QuadraticShear<T> {
         let [a, b, c, d] = Self::plane_unimodular(g);
         let one = T::one();
         let (b2, third) = (b * b, T::lit(1.0 / 3.0));
-        let energy = self.mu / (T::lit(4.0) * self.rho0)
+        let energy = self.energy_factor()
             * ((a - one) * (a - one)
                 + T::lit(2.0) * b2
                 + (c - one) * (c - one)
                 + (d - one) * (d - one));
         let (q11, q22, q33) = (a * a + b2 - a, b2 + c * c - c, d * d - d);
         let mean = (q11 + q22 + q33) * third;
-        let scale = -self.mu * rho / self.rho0;
+        let scale = -self.mu_over_rho0 * rho;
         (
             energy,
             PlaneDeviator {

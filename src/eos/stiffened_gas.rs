@@ -17,6 +17,9 @@ use crate::{Real, Result};
 pub struct StiffenedGas<T = f64> {
     gamma: T,
     p_inf: T,
+    /// The affine law `rho e = slope p + offset`, the same at every density: kept, so
+    /// that the Hugoniots and relaxations that ask for it take no division.
+    law: AffineEnergy<T>,
 }
 
 impl<T: Real> StiffenedGas<T> {
@@ -28,7 +31,19 @@ impl<T: Real> StiffenedGas<T> {
     pub fn new(gamma: T, p_inf: T) -> Result<Self> {
         check_param("gamma", gamma, gamma > T::one(), "must be greater than 1")?;
         check_param("p_inf", p_inf, p_inf >= T::zero(), "must be non-negative")?;
-        Ok(StiffenedGas { gamma, p_inf })
+        Ok(Self::of(gamma, p_inf))
+    }
+
+    fn of(gamma: T, p_inf: T) -> Self {
+        let slope = (gamma - T::one()).recip();
+        StiffenedGas {
+            gamma,
+            p_inf,
+            law: AffineEnergy {
+                slope,
+                offset: gamma * p_inf * slope,
+            },
+        }
     }
 
     /// The ideal gas `p = (gamma - 1) rho e`.
@@ -42,10 +57,7 @@ impl<T: Real> StiffenedGas<T> {
     /// Constructor for the crate's presets, whose constants are known to be valid.
     pub(crate) fn preset(gamma: f64, p_inf: f64) -> Self {
         debug_assert!(gamma > 1.0 && p_inf >= 0.0);
-        StiffenedGas {
-            gamma: T::lit(gamma),
-            p_inf: T::lit(p_inf),
-        }
+        Self::of(T::lit(gamma), T::lit(p_inf))
     }
 
     /// Adiabatic exponent `gamma` (dimensionless).
@@ -90,11 +102,7 @@ impl<T: Real> HydroEos<T> for StiffenedGas<T> {
 
     #[inline]
     fn affine_energy(&self, _rho: T) -> AffineEnergy<T> {
-        let slope = (self.gamma - T::one()).recip();
-        AffineEnergy {
-            slope,
-            offset: self.gamma * self.p_inf * slope,
-        }
+        self.law
     }
 
     /// Closed form of (55): with `e = (p + gamma p_inf) v/(gamma - 1)`,

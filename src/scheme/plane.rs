@@ -967,7 +967,8 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
             .par_iter()
             .zip(inputs.par_iter_mut().zip(results.par_iter_mut()))
             .map(|(s, last)| recall(s, last, |s| model.local_of_state(s)).ok().copied());
-        let locals = collect_all(items).ok_or_else(|| self.first_error(states, axis, t_new));
+        let locals =
+            collect_all(items, &filler).ok_or_else(|| self.first_error(states, axis, t_new));
         self.agree(axis, locals)
     }
 
@@ -1160,14 +1161,23 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
                 }
             })
             .map(Result::ok);
-        collect_all(repaired).ok_or_else(|| self.first_error(states, axis, time))
+        collect_all(repaired, &filler).ok_or_else(|| self.first_error(states, axis, time))
     }
 
     /// The local states of `states` (held in frame `axis`), or the first invalid cell.
     fn validate(&self, states: &[M::State], axis: Axis, time: T) -> Result<Vec<M::Local>> {
         let model = &self.model;
-        collect_all(states.par_iter().map(|s| model.local_of_state(s).ok()))
-            .ok_or_else(|| self.first_error(states, axis, time))
+        let error = || self.first_error(states, axis, time);
+        let Some(first) = states.first() else {
+            return Ok(Vec::new());
+        };
+        // Any valid local state fills the places of invalid ones: the first cell's.
+        let filler = model.local_of_state(first).map_err(|_| error())?;
+        collect_all(
+            states.par_iter().map(|s| model.local_of_state(s).ok()),
+            &filler,
+        )
+        .ok_or_else(error)
     }
 
     /// The error of the first invalid cell in line order (deterministic whichever thread
@@ -1256,26 +1266,26 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>> TimeStep
     }
 }
 
-/// Every item of `items`, in order, or `None` if one is `None`. Written straight into
-/// the vector (an indexed parallel collect); collecting into `Option<Vec<_>>` instead
-/// would gather pieces and copy every item again.
-fn collect_all<L: Copy + Send, I: IndexedParallelIterator<Item = Option<L>>>(
+/// Every item of `items`, in order, or `None` if one is `None` (then `filler` stands in
+/// for it until the end). Written straight into the vector (an indexed parallel
+/// collect), once: collecting into `Option<Vec<_>>` would gather pieces and copy every
+/// item again, and collecting `Option`s first would copy every item again, on one
+/// thread.
+fn collect_all<L: Copy + Send + Sync, I: IndexedParallelIterator<Item = Option<L>>>(
     items: I,
+    filler: &L,
 ) -> Option<Vec<L>> {
     let failed = AtomicBool::new(false);
-    let mut out: Vec<Option<L>> = Vec::new();
+    let mut out: Vec<L> = Vec::new();
     items
         .map(|item| {
-            if item.is_none() {
+            item.unwrap_or_else(|| {
                 failed.store(true, Ordering::Relaxed);
-            }
-            item
+                *filler
+            })
         })
         .collect_into_vec(&mut out);
-    if failed.into_inner() {
-        return None;
-    }
-    out.into_iter().collect()
+    (!failed.into_inner()).then_some(out)
 }
 
 /// The failure every rank of `d` returns, or `result` if none failed: the error with

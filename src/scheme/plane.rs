@@ -906,15 +906,16 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
         converted: &mut Memo<M::State, M::Local>,
     ) -> Result<()> {
         let second = first.other();
-        // `sweep_lines` overwrites every cell of its output: the copies only size it.
-        swept.clear();
-        swept.extend_from_slice(input);
+        // `sweep_lines` overwrites every cell of its output, so the buffers are only
+        // sized (once: they are kept from step to step), never copied into.
+        swept.resize(input.len(), M::State::zeros());
         self.sweep_lines(first, input, locals, swept, dt);
         self.transform(swept, first, out);
         let mid = self.validate_repairing(out, second, t_new, converted, locals[0]);
         let mid = self.agree(second, mid)?;
-        swept.clear();
-        swept.extend_from_slice(out);
+        // The second sweep reads the first one's result from `swept` and writes `out`.
+        std::mem::swap(swept, out);
+        out.resize(swept.len(), M::State::zeros());
         self.sweep_lines(second, swept, &mid, out, dt);
         Ok(())
     }

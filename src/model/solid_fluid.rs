@@ -253,10 +253,10 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> SolidFluid<T, E, S> {
             state,
             energy,
             sound_speed,
-            sigma11: a_s * (s11 - ps) - a_g * pg,
             phase_energy,
             s11,
             s12,
+            s33: dev.s33,
         }
     }
 }
@@ -267,22 +267,24 @@ type PrimWithShear<T> = (SVector<T, 12>, PlaneDeviator<T>, [T; 2]);
 
 /// Local state of [`SolidFluid`].
 ///
-/// 32 numbers: the mixture density `alpha_s rho_s + alpha_g rho_g` and shear stress
-/// `alpha_s S_12`, one operation each from the fields, are not stored. The schemes copy
-/// several local states per cell and sweep, and at 256 bytes (f64) the C library's
-/// `memcpy` takes 29 instructions for one, against 52 at the 272 bytes of 34 numbers.
+/// 32 numbers: the mixture density `alpha_s rho_s + alpha_g rho_g` and stresses
+/// `sigma_11 = alpha_s (S_11 - p_s) - alpha_g p_g`, `sigma_12 = alpha_s S_12`, a few
+/// operations from the fields, are not stored. The schemes copy several local states
+/// per cell and sweep, and at 256 bytes (f64) the C library's `memcpy` takes 29
+/// instructions for one, against 52 at the 272 bytes of 34 numbers.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SolidFluidLocal<T> {
     prim: SVector<T, 12>,
     state: SVector<T, 13>,
     energy: T,
     sound_speed: T,
-    sigma11: T,
     /// Full specific energies `(e_s, e_g)`.
     phase_energy: [T; 2],
-    /// Solid deviator `S_11, S_12`.
+    /// Solid deviator `S_11, S_12` and the out-of-plane `S_33` (the hoop stress of the
+    /// axisymmetric sources).
     s11: T,
     s12: T,
+    s33: T,
 }
 
 impl<T: Real> SolidFluidLocal<T> {
@@ -300,6 +302,13 @@ impl<T: Real> SolidFluidLocal<T> {
     #[inline]
     fn rho(&self) -> T {
         self.state[0] + self.state[1]
+    }
+
+    /// Mixture normal stress `sigma_11 = alpha_s (S_11 - p_s) - alpha_g p_g` (Pa).
+    #[inline]
+    fn sigma11(&self) -> T {
+        let a_s = self.prim[0];
+        a_s * (self.s11 - self.prim[5]) - (T::one() - a_s) * self.prim[6]
     }
 
     /// Mixture shear stress `sigma_12 = alpha_s S_12` (Pa).
@@ -396,7 +405,7 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> Model<T> for SolidFluid<T, E, S
             rho: l.rho(),
             u: l.prim[3],
             v: l.prim[4],
-            sigma11: l.sigma11,
+            sigma11: l.sigma11(),
             sigma12: l.sigma12(),
             energy: l.energy,
             sound_speed: l.sound_speed,
@@ -540,7 +549,7 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> Model<T> for SolidFluid<T, E, S
             u: l.prim[3],
             v: l.prim[4],
             p: a_s * l.prim[5] + (T::one() - a_s) * l.prim[6],
-            sigma11: l.sigma11,
+            sigma11: l.sigma11(),
             sigma12: l.sigma12(),
         }
     }
@@ -555,16 +564,12 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> Model<T> for SolidFluid<T, E, S
     /// Radial momentum `-(rho u^2 + alpha_s (S_33 - S_11))`; hoop cobasis `-flux_C3` (the
     /// mean face flux of `C3 u`); phase energies: the transport part from the mean face
     /// flux, the hoop work from the cell, `-flux_11 - alpha_s (p_s - S_33) u` and
-    /// `-flux_12 - alpha_g p_g u`. `S_11` and `S_33` (hoop) are evaluated again from the
-    /// cobasis, once per cell and radial sweep.
+    /// `-flux_12 - alpha_g p_g u`, with the cell's `S_11` and `S_33` (hoop) as its local
+    /// state holds them.
     fn axisymmetric_source(&self, l: &Self::Local, flux: &Self::State) -> Self::State {
         let w = &l.prim;
-        let (a_s, rs, u, ps, pg) = (w[0], w[1], w[3], w[5], w[6]);
-        let (_, dev) = self
-            .solid
-            .shear()
-            .plane_energy_and_stress(rs, &Self::finger(w));
-        let (s11, s33) = (dev.s11, dev.s33);
+        let (a_s, u, ps, pg) = (w[0], w[3], w[5], w[6]);
+        let (s11, s33) = (l.s11, l.s33);
         let mut s = two_phase_axisymmetric_source(flux, l.rho() * u * u + a_s * (s33 - s11));
         s[10] = -flux[10];
         s[11] = -flux[11] - a_s * (ps - s33) * u;

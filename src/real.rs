@@ -66,9 +66,10 @@ pub trait Real:
         y - (y * y * y - self) / (Self::lit(3.0) * y * y)
     }
 
-    /// The reciprocal cube root, `x^(-1/3)`, within about 1 ulp of the exact value (1.2 ulp
-    /// at most over 5000 points against a 60-digit reference when it was written; tested
-    /// against `1/cbrt` in `tests/real.rs`), and exactly 1 at 1.
+    /// The reciprocal cube root, `x^(-1/3)`, within 2 ulp of `1/cbrt` (`tests/real.rs`, 2e6
+    /// points from 1e-300 to 1e300) and exactly 1 at 1. Against the exact value the same
+    /// arithmetic, replayed outside the crate with a 60-digit reference on 5000 points,
+    /// was within 1.2 ulp.
     ///
     /// The shear energy scales the Finger tensor by `(det G)^(-1/3)`: as `1/cube_root`
     /// that takes four dependent divisions, this takes none. A bit-level first guess (a

@@ -34,8 +34,10 @@ pub struct Simulation<T: Real, M: Model<T>, R, X> {
     steps: usize,
     /// Validated local states of `states`, or `None` after `states_mut`.
     interior: Option<Vec<M::Local>>,
-    /// Scratch buffers, reused every step.
+    /// Scratch buffers, reused every step: the line's, and the local states of the step
+    /// before the last (overwritten by the next step's).
     line: LineSweep<T, M>,
+    retired: Vec<M::Local>,
     /// Each cell's last relaxation, and last conversion to a local state.
     relaxed: Memo<M::State, M::State>,
     converted: Memo<M::State, M::Local>,
@@ -95,6 +97,7 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>> Simulati
             steps: 0,
             interior: None,
             line: LineSweep::default(),
+            retired: Vec::new(),
             relaxed: Memo::default(),
             converted: Memo::default(),
             safety: Safety::default(),
@@ -212,21 +215,21 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>> Simulati
         Ok(out)
     }
 
-    /// [`Self::validate`] of the states after a step, through the memo of conversions
-    /// (`interior`: the local states before the step, whose first fills a fresh memo).
+    /// [`Self::validate`] of the states after a step into `out`, through the memo of
+    /// conversions (`interior`: the local states before the step, whose first fills a
+    /// fresh memo).
     fn validate_remembering(
         &mut self,
         states: &[M::State],
         interior: &[M::Local],
         time: T,
-    ) -> Result<Vec<M::Local>> {
-        let mut out = Vec::with_capacity(states.len());
+        out: &mut Vec<M::Local>,
+    ) -> Result<()> {
         let memo = self
             .converted
             .slices_mut(states.len(), unknown_state(), interior[0]);
-        validate(&self.model, states, Some(memo), &mut out)
-            .map_err(|(i, e)| e.at_cell(&[i]).at_time(time.to_f64_lossy()))?;
-        Ok(out)
+        validate(&self.model, states, Some(memo), out)
+            .map_err(|(i, e)| e.at_cell(&[i]).at_time(time.to_f64_lossy()).into())
     }
 
     fn time_step(&self, interior: &[M::Local], dt_max: T) -> Result<T> {
@@ -303,14 +306,16 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>> Simulati
         } else {
             relax(&num, &mut line.next, dt)
         };
+        let mut locals = std::mem::take(&mut self.retired);
         let result = relaxed
             .map_err(|(i, e)| Error::from(e.at_cell(&[i]).at_time(t_new.to_f64_lossy())))
-            .and_then(|()| self.validate_remembering(&line.next, &interior, t_new));
+            .and_then(|()| self.validate_remembering(&line.next, &interior, t_new, &mut locals));
         match result {
-            Ok(locals) => {
+            Ok(()) => {
                 std::mem::swap(&mut self.states, &mut line.next);
                 self.line = line;
                 self.interior = Some(locals);
+                self.retired = interior;
                 self.time = t_new;
                 self.steps += 1;
                 debug_assert_eq!(self.states.len(), n);
@@ -319,6 +324,7 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>> Simulati
             Err(e) => {
                 self.line = line;
                 self.interior = Some(interior);
+                self.retired = locals;
                 Err(e)
             }
         }

@@ -162,6 +162,56 @@ impl<S, L> Default for FrameMemos<S, L> {
     }
 }
 
+/// Grid-sized vectors of states and local states that a step needs for its
+/// intermediate results, handed back after it for the next step.
+///
+/// Every step fills a few vectors as large as the grid. Allocated afresh each step, a
+/// vector larger than the C library's limit for reusing freed memory (32 MB by default:
+/// 131 000 cells of 256-byte local states) is new memory, which the system maps page by
+/// page as the step first writes it. At 700 × 300 cells that was about 29 000 page
+/// faults per step, and 40 % of the time of the Taylor bar's first steps
+/// (`docs/performance.md`, change 16).
+#[derive(Debug, Clone)]
+struct Buffers<S, L> {
+    states: Vec<Vec<S>>,
+    locals: Vec<Vec<L>>,
+}
+
+impl<S, L> Default for Buffers<S, L> {
+    fn default() -> Self {
+        Buffers {
+            states: Vec::new(),
+            locals: Vec::new(),
+        }
+    }
+}
+
+impl<S, L> Buffers<S, L> {
+    /// A vector of states to overwrite (its contents are those of an earlier step).
+    fn states(&mut self) -> Vec<S> {
+        self.states.pop().unwrap_or_default()
+    }
+
+    /// A vector of local states to overwrite.
+    fn locals(&mut self) -> Vec<L> {
+        self.locals.pop().unwrap_or_default()
+    }
+
+    /// Keeps `v` for a later step.
+    fn keep_states(&mut self, v: Vec<S>) {
+        self.states.push(v);
+    }
+
+    /// Keeps `v` for a later step.
+    fn keep_locals(&mut self, v: Vec<L>) {
+        self.locals.push(v);
+    }
+}
+
+/// The work vectors of two sweeps: the result, scratch states, and the first sweep's
+/// validated states.
+type SweepBuffers<'a, S, L> = (&'a mut Vec<S>, &'a mut Vec<S>, &'a mut Vec<L>);
+
 /// The rows a [`PlaneSimulation`] stores: the whole grid, or in a distributed run its
 /// slab with [`HALO`] rows on each side that borders another slab.
 #[derive(Debug, Clone, PartialEq)]
@@ -238,13 +288,11 @@ pub struct PlaneSimulation<T: Real, M: Model<T>, R, X> {
     cache: Option<(Axis, Vec<M::Local>)>,
     safety: Safety,
     recoveries: usize,
-    // Work buffers, reused every step.
-    spare: Vec<M::State>,
+    /// Grid-sized work vectors, recycled from step to step.
+    buffers: Buffers<M::State, M::Local>,
     /// Each cell's last relaxation and conversion to a local state in each frame
     /// (indexed by [`Axis`]).
     memos: [FrameMemos<M::State, M::Local>; 2],
-    frame: Vec<M::State>,
-    swept: Vec<M::State>,
 }
 
 impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
@@ -385,14 +433,12 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
             cache: None,
             safety: Safety::default(),
             recoveries: 0,
-            spare: Vec::new(),
+            buffers: Buffers::default(),
             memos: Default::default(),
-            frame: Vec::new(),
-            swept: Vec::new(),
         };
         sim.exchange_halos(&mut stored, Axis::X);
         sim.states = stored;
-        let locals = sim.run_in_pool(|s| s.validate(&s.states, Axis::X, T::zero()));
+        let locals = sim.run_in_pool(|s| s.validate_in(&s.states, Axis::X, T::zero()));
         let locals = sim.agree(Axis::X, locals)?;
         sim.cache = Some((Axis::X, locals));
         Ok(sim)
@@ -704,14 +750,16 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
     /// The local states of `states` (held in the `x`-frame) in the frame `axis`, or the
     /// first invalid cell.
     fn validate_in(&self, states: &[M::State], axis: Axis, time: T) -> Result<Vec<M::Local>> {
+        let mut locals = Vec::new();
         match axis {
-            Axis::X => self.validate(states, axis, time),
+            Axis::X => self.validate(states, axis, time, &mut locals),
             Axis::Y => {
                 let mut frame = Vec::new();
                 self.transform(states, Axis::X, &mut frame);
-                self.validate(&frame, axis, time)
+                self.validate(&frame, axis, time, &mut locals)
             }
         }
+        .map(|()| locals)
     }
 
     fn run_in_pool<V: Send>(&self, f: impl FnOnce(&Self) -> V + Send) -> V
@@ -773,6 +821,7 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
         match result {
             Ok(cache) => {
                 self.cache = Some(cache);
+                self.buffers.keep_locals(locals);
                 self.time = t_new;
                 self.steps += 1;
                 Ok(dt)
@@ -793,9 +842,11 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
         t_new: T,
     ) -> Result<(Axis, Vec<M::Local>)> {
         let second = first.other();
-        let mut input = std::mem::take(&mut self.frame);
-        let mut out = std::mem::take(&mut self.swept);
-        let mut spare = std::mem::take(&mut self.spare);
+        let mut input = self.buffers.states();
+        let mut out = self.buffers.states();
+        let mut spare = self.buffers.states();
+        // The first sweep's validated states, then (overwritten) the step's result.
+        let mut validated = self.buffers.locals();
         let mut memos = std::mem::take(&mut self.memos[second as usize]);
         let result = match first {
             Axis::X => self.two_sweeps(
@@ -803,7 +854,7 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
                 &self.states,
                 locals,
                 (dt, t_new),
-                (&mut out, &mut spare),
+                (&mut out, &mut spare, &mut validated),
                 &mut memos.converted,
             ),
             Axis::Y => {
@@ -813,12 +864,15 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
                     &input,
                     locals,
                     (dt, t_new),
-                    (&mut out, &mut spare),
+                    (&mut out, &mut spare, &mut validated),
                     &mut memos.converted,
                 )
             }
         }
-        .and_then(|()| self.relax_and_validate(&mut out, second, dt, t_new, &mut memos, locals[0]));
+        .and_then(|()| {
+            let v = &mut validated;
+            self.relax_and_validate(&mut out, second, (dt, t_new), &mut memos, locals[0], v)
+        });
         if result.is_ok() {
             match second {
                 Axis::X => std::mem::swap(&mut self.states, &mut out),
@@ -829,11 +883,17 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
                 }
             }
         }
-        self.frame = input;
-        self.swept = out;
-        self.spare = spare;
+        for v in [input, out, spare] {
+            self.buffers.keep_states(v);
+        }
         self.memos[second as usize] = memos;
-        result.map(|l| (second, l))
+        match result {
+            Ok(()) => Ok((second, validated)),
+            Err(e) => {
+                self.buffers.keep_locals(validated);
+                Err(e)
+            }
+        }
     }
 
     /// The mean of the orders `x, y` and `y, x` from the same states, then relaxed;
@@ -844,65 +904,73 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
         dt: T,
         t_new: T,
     ) -> Result<(Axis, Vec<M::Local>)> {
-        let mut frame_y = Vec::new();
-        self.transform(&self.states, Axis::X, &mut frame_y);
-        let locals_y = self.validate(&frame_y, Axis::Y, self.time);
-        let locals_y = self.agree(Axis::Y, locals_y)?;
-        // x then y: the result is held in the y frame; y then x: in the x frame.
-        let (mut xy, mut yx) = (Vec::new(), Vec::new());
-        let mut spare = std::mem::take(&mut self.spare);
+        // x then y: the result is held in the y frame (`xy`); y then x: in the x frame
+        // (`yx`, where the mean is formed).
+        let (mut frame_y, mut xy) = (self.buffers.states(), self.buffers.states());
+        let (mut yx, mut spare) = (self.buffers.states(), self.buffers.states());
+        // The first sweep's validated states, then (overwritten) the step's result.
+        let (mut locals_y, mut validated) = (self.buffers.locals(), self.buffers.locals());
         let mut memos = std::mem::take(&mut self.memos);
-        let [memos_x, memos_y] = &mut memos;
-        let swept = self
-            .two_sweeps(
+        let result = (|| {
+            self.transform(&self.states, Axis::X, &mut frame_y);
+            let y = self.validate(&frame_y, Axis::Y, self.time, &mut locals_y);
+            self.agree(Axis::Y, y)?;
+            let [memos_x, memos_y] = &mut memos;
+            self.two_sweeps(
                 Axis::X,
                 &self.states,
                 locals_x,
                 (dt, t_new),
-                (&mut xy, &mut spare),
+                (&mut xy, &mut spare, &mut validated),
                 &mut memos_y.converted,
-            )
-            .and_then(|()| {
-                self.two_sweeps(
-                    Axis::Y,
-                    &frame_y,
-                    &locals_y,
-                    (dt, t_new),
-                    (&mut yx, &mut spare),
-                    &mut memos_x.converted,
-                )
-            });
-        self.spare = spare;
-        if let Err(e) = swept {
-            self.memos = memos;
-            return Err(e);
-        }
-        self.transform(&xy, Axis::Y, &mut frame_y);
-        let half = T::lit(0.5);
-        let mut mean: Vec<M::State> = frame_y
-            .par_iter()
-            .zip(yx.par_iter())
-            .map(|(a, b)| (*a + *b) * half)
-            .collect();
-        let locals =
-            self.relax_and_validate(&mut mean, Axis::X, dt, t_new, &mut memos[0], locals_x[0]);
+            )?;
+            self.two_sweeps(
+                Axis::Y,
+                &frame_y,
+                &locals_y,
+                (dt, t_new),
+                (&mut yx, &mut spare, &mut validated),
+                &mut memos_x.converted,
+            )?;
+            self.transform(&xy, Axis::Y, &mut frame_y);
+            let half = T::lit(0.5);
+            yx.par_iter_mut()
+                .zip(frame_y.par_iter())
+                .for_each(|(b, a)| *b = (*a + *b) * half);
+            let v = &mut validated;
+            self.relax_and_validate(&mut yx, Axis::X, (dt, t_new), &mut memos[0], locals_x[0], v)
+        })();
         self.memos = memos;
-        let locals = locals?;
-        self.states = mean;
-        Ok((Axis::X, locals))
+        for v in [frame_y, xy, spare] {
+            self.buffers.keep_states(v);
+        }
+        self.buffers.keep_locals(locals_y);
+        match result {
+            Ok(()) => {
+                let old = std::mem::replace(&mut self.states, yx);
+                self.buffers.keep_states(old);
+                Ok((Axis::X, validated))
+            }
+            Err(e) => {
+                self.buffers.keep_states(yx);
+                self.buffers.keep_locals(validated);
+                Err(e)
+            }
+        }
     }
 
     /// Sweeps in the frame `first` then in the other one, from `input` (held in frame
     /// `first`, validated as `locals`); `out` receives the result in the other frame,
-    /// not yet relaxed; `swept` is scratch; the second sweep's conversions go through
-    /// `converted`. The step is `dt`, ending at `t_new`.
+    /// not yet relaxed; `swept` is scratch, and so is `validated` (the first sweep's
+    /// validated states); the second sweep's conversions go through `converted`. The
+    /// step is `dt`, ending at `t_new`.
     fn two_sweeps(
         &self,
         first: Axis,
         input: &[M::State],
         locals: &[M::Local],
         (dt, t_new): (T, T),
-        (out, swept): (&mut Vec<M::State>, &mut Vec<M::State>),
+        (out, swept, validated): SweepBuffers<'_, M::State, M::Local>,
         converted: &mut Memo<M::State, M::Local>,
     ) -> Result<()> {
         let second = first.other();
@@ -911,26 +979,26 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
         swept.resize(input.len(), M::State::zeros());
         self.sweep_lines(first, input, locals, swept, dt);
         self.transform(swept, first, out);
-        let mid = self.validate_repairing(out, second, t_new, converted, locals[0]);
-        let mid = self.agree(second, mid)?;
+        let mid = self.validate_repairing(out, second, t_new, (converted, locals[0]), validated);
+        self.agree(second, mid)?;
         // The second sweep reads the first one's result from `swept` and writes `out`.
         std::mem::swap(swept, out);
         out.resize(swept.len(), M::State::zeros());
-        self.sweep_lines(second, swept, &mid, out, dt);
+        self.sweep_lines(second, swept, validated, out, dt);
         Ok(())
     }
 
-    /// The relaxations with `dt` on every cell of `states` (held in frame `axis`), then
-    /// the validated states.
+    /// The relaxations with `dt` (the step ending at `t_new`) on every cell of `states`
+    /// (held in frame `axis`), then the validated states into `out`.
     fn relax_and_validate(
         &self,
         states: &mut [M::State],
         axis: Axis,
-        dt: T,
-        t_new: T,
+        (dt, t_new): (T, T),
         memos: &mut FrameMemos<M::State, M::Local>,
         filler: M::Local,
-    ) -> Result<Vec<M::Local>> {
+        out: &mut Vec<M::Local>,
+    ) -> Result<()> {
         let (_, len) = self.lines(axis);
         let num = self.numerics();
         let failure = if self.relaxation.independent_of_dt() {
@@ -968,9 +1036,11 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
             .par_iter()
             .zip(inputs.par_iter_mut().zip(results.par_iter_mut()))
             .map(|(s, last)| recall(s, last, |s| model.local_of_state(s)).ok().copied());
-        let locals =
-            collect_all(items, &filler).ok_or_else(|| self.first_error(states, axis, t_new));
-        self.agree(axis, locals)
+        let valid = collect_all(items, &filler, out);
+        let valid = valid
+            .then_some(())
+            .ok_or_else(|| self.first_error(states, axis, t_new));
+        self.agree(axis, valid)
     }
 
     fn numerics(&self) -> Numerics<'_, M, R, X> {
@@ -1135,15 +1205,16 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
     /// plasticity) act, the finite-rate ones do not, and the total energy decides the
     /// pressure. Admissible states are left alone.
     ///
-    /// Conversions go through `memo` (`filler`: any valid local state, for a fresh memo).
+    /// Conversions go through `memo` (`filler`: any valid local state, for a fresh memo);
+    /// the local states are written into `out`.
     fn validate_repairing(
         &self,
         states: &mut [M::State],
         axis: Axis,
         time: T,
-        memo: &mut Memo<M::State, M::Local>,
-        filler: M::Local,
-    ) -> Result<Vec<M::Local>> {
+        (memo, filler): (&mut Memo<M::State, M::Local>, M::Local),
+        out: &mut Vec<M::Local>,
+    ) -> Result<()> {
         let model = &self.model;
         let num = self.numerics();
         let convert = |s: &M::State| model.local_of_state(s);
@@ -1162,23 +1233,33 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
                 }
             })
             .map(Result::ok);
-        collect_all(repaired, &filler).ok_or_else(|| self.first_error(states, axis, time))
+        let valid = collect_all(repaired, &filler, out);
+        valid
+            .then_some(())
+            .ok_or_else(|| self.first_error(states, axis, time))
     }
 
-    /// The local states of `states` (held in frame `axis`), or the first invalid cell.
-    fn validate(&self, states: &[M::State], axis: Axis, time: T) -> Result<Vec<M::Local>> {
+    /// The local states of `states` (held in frame `axis`) into `out`, or the first
+    /// invalid cell.
+    fn validate(
+        &self,
+        states: &[M::State],
+        axis: Axis,
+        time: T,
+        out: &mut Vec<M::Local>,
+    ) -> Result<()> {
         let model = &self.model;
         let error = || self.first_error(states, axis, time);
         let Some(first) = states.first() else {
-            return Ok(Vec::new());
+            out.clear();
+            return Ok(());
         };
         // Any valid local state fills the places of invalid ones: the first cell's.
         let filler = model.local_of_state(first).map_err(|_| error())?;
-        collect_all(
-            states.par_iter().map(|s| model.local_of_state(s).ok()),
-            &filler,
-        )
-        .ok_or_else(error)
+        let items = states.par_iter().map(|s| model.local_of_state(s).ok());
+        collect_all(items, &filler, out)
+            .then_some(())
+            .ok_or_else(error)
     }
 
     /// The error of the first invalid cell in line order (deterministic whichever thread
@@ -1267,17 +1348,17 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>> TimeStep
     }
 }
 
-/// Every item of `items`, in order, or `None` if one is `None` (then `filler` stands in
-/// for it until the end). Written straight into the vector (an indexed parallel
-/// collect), once: collecting into `Option<Vec<_>>` would gather pieces and copy every
-/// item again, and collecting `Option`s first would copy every item again, on one
-/// thread.
+/// Every item of `items`, in order, into `out` (its allocation reused); whether none
+/// was `None` (`filler` stands in for those that were). Written straight into the
+/// vector (an indexed parallel collect), once: collecting into `Option<Vec<_>>` would
+/// gather pieces and copy every item again, and collecting `Option`s first would copy
+/// every item again, on one thread.
 fn collect_all<L: Copy + Send + Sync, I: IndexedParallelIterator<Item = Option<L>>>(
     items: I,
     filler: &L,
-) -> Option<Vec<L>> {
+    out: &mut Vec<L>,
+) -> bool {
     let failed = AtomicBool::new(false);
-    let mut out: Vec<L> = Vec::new();
     items
         .map(|item| {
             item.unwrap_or_else(|| {
@@ -1285,8 +1366,8 @@ fn collect_all<L: Copy + Send + Sync, I: IndexedParallelIterator<Item = Option<L
                 *filler
             })
         })
-        .collect_into_vec(&mut out);
-    (!failed.into_inner()).then_some(out)
+        .collect_into_vec(out);
+    !failed.into_inner()
 }
 
 /// The failure every rank of `d` returns, or `result` if none failed: the error with

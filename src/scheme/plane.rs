@@ -1034,9 +1034,10 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
             .slices_mut(states.len(), unknown_state(), filler);
         let items = states
             .par_iter()
-            .zip(inputs.par_iter_mut().zip(results.par_iter_mut()))
-            .map(|(s, last)| recall(s, last, |s| model.local_of_state(s)).ok().copied());
-        let valid = collect_all(items, &filler, out);
+            .zip(inputs.par_iter_mut().zip(results.par_iter_mut()));
+        let valid = write_all(items, &filler, out, |(s, last), o| {
+            recall(s, last, |s| model.local_of_state(s)).map(|l| *o = *l)
+        });
         let valid = valid
             .then_some(())
             .ok_or_else(|| self.first_error(states, axis, t_new));
@@ -1221,19 +1222,25 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
         let (inputs, results) = memo.slices_mut(states.len(), unknown_state(), filler);
         let repaired = states
             .par_iter_mut()
-            .zip(inputs.par_iter_mut().zip(results.par_iter_mut()))
-            .map(|(s, last)| match recall(s, last, convert) {
-                Ok(l) => Ok(*l),
+            .zip(inputs.par_iter_mut().zip(results.par_iter_mut()));
+        let valid = write_all(repaired, &filler, out, |(s, last), o| {
+            match recall(s, last, convert) {
+                Ok(l) => {
+                    *o = *l;
+                    Ok(())
+                }
                 Err(_) => {
                     let mut fixed = *s;
                     relax(&num, std::slice::from_mut(&mut fixed), T::zero())
                         .map_err(|(_, e)| e)
                         .and_then(|()| convert(&fixed))
-                        .inspect(|_| *s = fixed)
+                        .map(|l| {
+                            *s = fixed;
+                            *o = l;
+                        })
                 }
-            })
-            .map(Result::ok);
-        let valid = collect_all(repaired, &filler, out);
+            }
+        });
         valid
             .then_some(())
             .ok_or_else(|| self.first_error(states, axis, time))
@@ -1256,10 +1263,10 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
         };
         // Any valid local state fills the places of invalid ones: the first cell's.
         let filler = model.local_of_state(first).map_err(|_| error())?;
-        let items = states.par_iter().map(|s| model.local_of_state(s).ok());
-        collect_all(items, &filler, out)
-            .then_some(())
-            .ok_or_else(error)
+        let valid = write_all(states.par_iter(), &filler, out, |s, o| {
+            model.local_of_state(s).map(|l| *o = l)
+        });
+        valid.then_some(()).ok_or_else(error)
     }
 
     /// The error of the first invalid cell in line order (deterministic whichever thread
@@ -1348,25 +1355,30 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>> TimeStep
     }
 }
 
-/// Every item of `items`, in order, into `out` (its allocation reused); whether none
-/// was `None` (`filler` stands in for those that were). Written straight into the
-/// vector (an indexed parallel collect), once: collecting into `Option<Vec<_>>` would
-/// gather pieces and copy every item again, and collecting `Option`s first would copy
-/// every item again, on one thread.
-fn collect_all<L: Copy + Send + Sync, I: IndexedParallelIterator<Item = Option<L>>>(
+/// `write(item, &mut out[i])` for every item of `items`, in parallel, into `out` sized
+/// to their number (its allocation reused; `filler` fills new entries); whether every
+/// `write` succeeded (where one failed, its entry is left as it was).
+///
+/// Each result is written once, straight into its entry: passing a 256-byte local state
+/// on through `Result`s and `Option`s into a collect copied it three to four more times,
+/// about a tenth of the cost of an undisturbed cell (`docs/performance.md`, change 17).
+fn write_all<L, I, E>(
     items: I,
     filler: &L,
     out: &mut Vec<L>,
-) -> bool {
+    write: impl Fn(I::Item, &mut L) -> Result<(), E> + Sync + Send,
+) -> bool
+where
+    L: Copy + Send + Sync,
+    I: IndexedParallelIterator,
+{
+    out.resize(items.len(), *filler);
     let failed = AtomicBool::new(false);
-    items
-        .map(|item| {
-            item.unwrap_or_else(|| {
-                failed.store(true, Ordering::Relaxed);
-                *filler
-            })
-        })
-        .collect_into_vec(out);
+    items.zip(out.par_iter_mut()).for_each(|(item, o)| {
+        if write(item, o).is_err() {
+            failed.store(true, Ordering::Relaxed);
+        }
+    });
     !failed.into_inner()
 }
 

@@ -168,8 +168,8 @@ impl<S, L> Default for FrameMemos<S, L> {
 /// Every step fills a few vectors as large as the grid. Allocated afresh each step, a
 /// vector above glibc's mmap threshold (dynamic, at most 32 MiB: 131 000 cells of
 /// 256-byte local states) is mapped anew and unmapped when freed, so the system maps it
-/// page by page again as each step first writes it. At 700 × 300 cells that was about 29 000 page
-/// faults per step, and half the time of the Taylor bar's first steps
+/// page by page again as each step first writes it. At 700 × 300 cells that was about
+/// 29 000 page faults per step, and half the time of the Taylor bar's first steps
 /// (`docs/performance.md`, change 16).
 #[derive(Debug, Clone)]
 struct Buffers<S, L> {

@@ -34,9 +34,10 @@ pub struct Simulation<T: Real, M: Model<T>, R, X> {
     steps: usize,
     /// Validated local states of `states`, or `None` after `states_mut`.
     interior: Option<Vec<M::Local>>,
-    /// Scratch buffers, reused every step: the line's, and the local states of the step
-    /// before the last (overwritten by the next step's).
+    /// Scratch buffers of the line sweep, reused every step.
     line: LineSweep<T, M>,
+    /// The local states of the step before the last, overwritten by the next step's
+    /// (a fresh vector of a large grid would be mapped page by page again each step).
     retired: Vec<M::Local>,
     /// Each cell's last relaxation, and last conversion to a local state.
     relaxed: Memo<M::State, M::State>,

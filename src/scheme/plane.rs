@@ -1261,7 +1261,8 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
             out.clear();
             return Ok(());
         };
-        // Any valid local state fills the places of invalid ones: the first cell's.
+        // A valid local state to size `out` with (every entry is overwritten when all are
+        // valid): the first cell's.
         let filler = model.local_of_state(first).map_err(|_| error())?;
         let valid = write_all(states.par_iter(), &filler, out, |s, o| {
             model.local_of_state(s).map(|l| *o = l)

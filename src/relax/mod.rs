@@ -29,13 +29,18 @@ pub type ImpactRelaxations<T> = (
 /// [`ImpactRelaxations`] with the reset below `alpha_s = 0.01`, instantaneous
 /// plasticity and the closed-form pressure equilibrium: what the crate's impact examples
 /// (Wilkins, the plate impact, the Taylor bar, the disc perforation) use.
+///
+/// The plastic relaxation skips the cells below the same `alpha_s = 0.01`: the reset has
+/// just given them the isotropic cobasis `j I`, whose deviator is zero, so the projection
+/// would compute the SVD and return them unchanged. Skipping them gives the same bits.
 pub fn impact_relaxations<T: Real>() -> ImpactRelaxations<T> {
+    let residual = T::lit(0.01);
     (
         ResidualSolidReset {
-            alpha_max: T::lit(0.01),
+            alpha_max: residual,
         },
         (
-            PlasticRelaxation::instantaneous(),
+            PlasticRelaxation::instantaneous_from(residual),
             PressureRelaxation::default(),
         ),
     )

@@ -74,6 +74,17 @@ impl<T: Real> PlasticRelaxation<T> {
         }
     }
 
+    /// The instantaneous projection acting where `alpha_s >= alpha_min`, for a threshold
+    /// the crate knows to lie in `[0, 1)` ([`PlasticRelaxation::skipping_below`] checks
+    /// one given by a caller).
+    pub(crate) fn instantaneous_from(alpha_min: T) -> Self {
+        debug_assert!(alpha_min >= T::zero() && alpha_min < T::one());
+        PlasticRelaxation {
+            alpha_min,
+            ..Self::instantaneous()
+        }
+    }
+
     /// The operator for `variant`, acting in every cell with solid.
     ///
     /// # Errors

@@ -33,7 +33,6 @@ use solidfluid::output::PvdSeries;
 use solidfluid::plot::{ColourScale, FieldMap, MapOptions, field_map_png};
 use solidfluid::relax::{ImpactRelaxations, impact_relaxations};
 use solidfluid::riemann::Hllc;
-use solidfluid::scene::Progress;
 use solidfluid::scheme::{
     Boundary, Geometry, Grid, Grid2, Limiter, PlaneBoundaries, PlaneSettings, PlaneSimulation,
     Reconstruction, Splitting, TimeStepping,
@@ -46,9 +45,12 @@ mod args;
 mod copper_air;
 #[path = "common/fields.rs"]
 mod fields;
+#[path = "common/outputs.rs"]
+mod outputs;
 use args::{Flags, unknown};
 use copper_air::cell;
 use fields::write_fields;
+use outputs::run_to_outputs;
 
 const SIDE: f64 = 0.7;
 const EPS: f64 = 1e-4;
@@ -206,26 +208,9 @@ fn main() -> Result<()> {
     );
     let mut series = PvdSeries::new(o.out.join("fields.pvd"));
     let start = Instant::now();
-    let mut bar = Progress::new(true, o.end);
-    // The output times before the end, then the end itself (an output time or not).
-    let stops = TIMES.iter().copied().filter(|&t| t < o.end);
-    for (k, t) in stops.chain(std::iter::once(o.end)).enumerate() {
-        let mut run = Ok(());
-        while sim.time() < t && run.is_ok() {
-            run = sim.advance(t).map(|_| bar.update(sim.time(), sim.steps()));
-        }
-        if let Err(e) = run {
-            bar.abandon();
-            write_output(&sim, &o.out, k, &mut series)?;
-            eprintln!(
-                "breakdown: {e}; the last good state is in {}",
-                o.out.display()
-            );
-            return Err(e);
-        }
-        write_output(&sim, &o.out, k, &mut series)?;
-    }
-    bar.finish();
+    run_to_outputs(&mut sim, &TIMES, o.end, &o.out, |sim, k, _| {
+        write_output(sim, &o.out, k, &mut series)
+    })?;
     let wall_s = start.elapsed().as_secs_f64();
     println!(
         "summary: cells={} steps={} t={:e} wall_s={wall_s:.1} cell_updates_per_s={:.3e}",

@@ -30,7 +30,6 @@ use solidfluid::Result;
 use solidfluid::model::GhostFluid;
 use solidfluid::output::PvdSeries;
 use solidfluid::plot::{ColourScale, FieldMap, MapOptions, field_map_png};
-use solidfluid::scene::Progress;
 use solidfluid::scheme::{Safety, TimeStepping};
 
 #[path = "common/args.rs"]
@@ -40,6 +39,9 @@ mod copper_air;
 #[path = "common/fields.rs"]
 mod fields;
 use fields::write_fields;
+#[path = "common/outputs.rs"]
+mod outputs;
+use outputs::run_to_outputs;
 #[path = "common/plate.rs"]
 mod plate;
 use args::{Flags, unknown};
@@ -189,35 +191,16 @@ fn main() -> Result<()> {
     );
     let mut series = PvdSeries::new(o.out.join("fields.pvd"));
     let start = Instant::now();
-    let mut stepping = 0.0;
-    let mut bar = Progress::new(true, o.end);
-    // The paper's output times before the end, then the end itself.
-    let stops = TIMES.iter().copied().filter(|&t| t < o.end);
-    for (k, t) in stops.chain(std::iter::once(o.end)).enumerate() {
-        let t0 = Instant::now();
-        let mut run = Ok(());
-        while sim.time() < t && run.is_ok() {
-            run = sim.advance(t).map(|_| bar.update(sim.time(), sim.steps()));
-        }
-        stepping += t0.elapsed().as_secs_f64();
-        if let Err(e) = run {
-            bar.abandon();
-            write_output(&sim, &o.out, k, &mut series)?;
-            eprintln!(
-                "breakdown: {e}; the last good state is in {}",
-                o.out.display()
-            );
-            return Err(e);
-        }
-        write_output(&sim, &o.out, k, &mut series)?;
+    let stepping = run_to_outputs(&mut sim, &TIMES, o.end, &o.out, |sim, k, stepping| {
+        write_output(sim, &o.out, k, &mut series)?;
         println!(
             "          {} steps, {:.1} s of stepping, {:.3e} cell-updates/s",
             sim.steps(),
             stepping,
             (cells * sim.steps()) as f64 / stepping
         );
-    }
-    bar.finish();
+        Ok(())
+    })?;
     println!("steps that needed a retry: {}", sim.recoveries());
     println!(
         "summary: cells={cells} steps={} t={:e} wall_s={:.1} cell_updates_per_s={:.3e}",

@@ -1,8 +1,9 @@
 //! The paper's one-dimensional solid–fluid system (31).
 
 use super::phase::{
-    check_finite, check_fraction, check_positive, fluid_jump, phase_pressure, star_energy,
-    two_phase_axisymmetric_source, two_phase_momenta, two_phase_with_tangential_velocity,
+    all_finite, check_finite, check_fraction, check_positive, fluid_jump, phase_pressure,
+    star_energy, two_phase_axisymmetric_source, two_phase_momenta,
+    two_phase_with_tangential_velocity,
 };
 use super::{GhostFluid, Mechanics, Model, Profile, Star, Wall};
 use crate::eos::{HydroEos, StiffenedGas};
@@ -140,20 +141,33 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> SolidFluid<T, E, S> {
 
     /// The primitive variables of a stored state without the pressures (left 0), with
     /// the checks of [`Model::prim`] that come before them.
+    ///
+    /// The checks run as one test on the computed values ([`all_finite`] and the
+    /// signs); only a state that fails it goes through the named checks, in their order,
+    /// which find the first offending variable.
     fn unpressured_prim(s: &SVector<T, 13>) -> Result<SVector<T, 12>, StateError> {
         let a_s = s[5];
-        check_fraction("alpha_s", a_s)?;
-        check_positive("alpha_s_rho_s", s[0])?;
-        check_positive("alpha_g_rho_g", s[1])?;
         let (rs, rg) = (s[0] / a_s, s[1] / (T::one() - a_s));
         let rho = s[0] + s[1];
         let inv_rho = rho.recip();
         let (u, v) = (s[2] * inv_rho, s[3] * inv_rho);
-        check_finite("u", u)?;
-        check_finite("v", v)?;
         let z = T::zero();
         let w = SVector::from([a_s, rs, rg, u, v, z, z, s[6], s[8], s[7], s[9], s[10]]);
-        check_positive("det E", Self::cobasis_determinant(&w))?;
+        let det = Self::cobasis_determinant(&w);
+        let admissible = a_s > z
+            && a_s < T::one()
+            && s[0] > z
+            && s[1] > z
+            && det > z
+            && all_finite([s[0], s[1], u, v, det]);
+        if !admissible {
+            check_fraction("alpha_s", a_s)?;
+            check_positive("alpha_s_rho_s", s[0])?;
+            check_positive("alpha_g_rho_g", s[1])?;
+            check_finite("u", u)?;
+            check_finite("v", v)?;
+            check_positive("det E", det)?;
+        }
         Ok(w)
     }
 
@@ -179,12 +193,60 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> SolidFluid<T, E, S> {
         ee: T,
     ) -> Result<[T; 2], StateError> {
         let (es, eg) = (s[11] / s[0], s[12] / s[1]);
-        w[5] = phase_pressure(self.solid.eos(), "p_s", w[1], es - ee)?;
-        w[6] = phase_pressure(self.fluid.eos(), "p_g", w[2], eg)?;
+        let (eos_s, eos_g) = (self.solid.eos(), self.fluid.eos());
+        let (rs, rg, es_hydro) = (w[1], w[2], es - ee);
+        let (ps, pg) = (eos_s.pressure(rs, es_hydro), eos_g.pressure(rg, eg));
+        // One test first, as in `unpressured_prim`; the named checks find the culprit.
+        let admissible = rs > T::zero()
+            && rg > T::zero()
+            && ps > eos_s.pressure_floor(rs)
+            && pg > eos_g.pressure_floor(rg)
+            && all_finite([rs, rg, es_hydro, eg, ps, pg]);
+        if !admissible {
+            phase_pressure(eos_s, "p_s", rs, es_hydro)?;
+            phase_pressure(eos_g, "p_g", rg, eg)?;
+        }
+        w[5] = ps;
+        w[6] = pg;
         Ok([es, eg])
     }
 
-    /// The checks of [`Model::local`] on primitive variables.
+    /// The checks of [`Model::local`] on primitive variables: one test on all of them
+    /// first, as in `unpressured_prim`, and the named checks only where it fails.
+    fn check_local(&self, w: &SVector<T, 12>) -> Result<(), StateError> {
+        let (eos_s, eos_g) = (self.solid.eos(), self.fluid.eos());
+        let (a_s, rs, rg, ps, pg) = (w[0], w[1], w[2], w[5], w[6]);
+        let det = Self::cobasis_determinant(w);
+        let z = T::zero();
+        let admissible = a_s > z
+            && a_s < T::one()
+            && rs > z
+            && rg > z
+            && det > z
+            && ps > eos_s.pressure_floor(rs)
+            && pg > eos_g.pressure_floor(rg)
+            && all_finite([
+                rs, rg, w[3], w[4], ps, pg, w[7], w[8], w[9], w[10], w[11], det,
+            ]);
+        if admissible {
+            return Ok(());
+        }
+        Self::check_prim(w)?;
+        let name = |mut e: StateError, variable: &'static str| {
+            e.variable = variable.into();
+            e
+        };
+        eos_s
+            .try_sound_speed_sq(rs, ps)
+            .map_err(|e| name(e, "p_s"))?;
+        eos_g
+            .try_sound_speed_sq(rg, pg)
+            .map_err(|e| name(e, "p_g"))?;
+        Ok(())
+    }
+
+    /// The named checks of [`Model::local`] on the primitive variables besides the
+    /// pressures, in their order.
     fn check_prim(w: &SVector<T, 12>) -> Result<(), StateError> {
         check_fraction("alpha_s", w[0])?;
         check_positive("rho_s", w[1])?;
@@ -350,19 +412,7 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> Model<T> for SolidFluid<T, E, S
     }
 
     fn local(&self, w: &Self::Prim) -> Result<Self::Local, StateError> {
-        Self::check_prim(w)?;
-        let name = |mut e: StateError, variable: &'static str| {
-            e.variable = variable.into();
-            e
-        };
-        self.solid
-            .eos()
-            .try_sound_speed_sq(w[1], w[5])
-            .map_err(|e| name(e, "p_s"))?;
-        self.fluid
-            .eos()
-            .try_sound_speed_sq(w[2], w[6])
-            .map_err(|e| name(e, "p_g"))?;
+        self.check_local(w)?;
         let (ee, dev) = self
             .solid
             .shear()

@@ -116,3 +116,13 @@ impl<T> Real for T where
         + 'static
 {
 }
+
+/// Whether every one of `values` is finite, by one floating-point comparison: `x * 0` is
+/// a zero for finite `x` and NaN for an infinite or NaN `x`, and a NaN survives the sum.
+/// The state conversions and the relaxations test their values with it before running
+/// their named checks: LLVM compiles each `x.is_finite() && x > 0` to about 17 integer
+/// instructions.
+#[inline]
+pub(crate) fn all_finite<T: Real, const N: usize>(values: [T; N]) -> bool {
+    values.iter().fold(T::zero(), |sum, &x| sum + x * T::zero()) == T::zero()
+}

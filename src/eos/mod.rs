@@ -23,6 +23,7 @@ mod stiffened_gas;
 
 pub use stiffened_gas::StiffenedGas;
 
+use crate::real::all_finite;
 use crate::{Real, StateError};
 use std::fmt::Debug;
 
@@ -107,7 +108,7 @@ pub trait HydroEos<T: Real>: Copy + Debug + PartialEq + Send + Sync + 'static {
     /// Whether `(rho, p)` is an admissible state (see the trait doc).
     #[inline]
     fn is_admissible(&self, rho: T, p: T) -> bool {
-        rho.is_finite() && p.is_finite() && rho > T::zero() && p > self.pressure_floor(rho)
+        rho > T::zero() && p > self.pressure_floor(rho) && all_finite([rho, p])
     }
 
     /// Checked [`HydroEos::pressure`]: rejects a non-positive or non-finite density, a

@@ -251,6 +251,19 @@ fn finish<T: Real, E: HydroEos<T>, const N: usize>(
 }
 
 fn validate<T: Real, E: HydroEos<T>>(phases: &[Phase<T, E>], pressures: &[T]) -> Result<()> {
+    // One pass of comparisons first (`is_admissible` includes the finite density and
+    // pressure); only a cell that fails it goes through the named checks below.
+    let mut sum = T::zero();
+    let mut admissible = true;
+    for (ph, &p) in phases.iter().zip(pressures) {
+        admissible &=
+            ph.alpha > T::zero() && ph.alpha <= T::one() && ph.eos.is_admissible(ph.density, p);
+        sum += ph.alpha;
+    }
+    let tolerance = T::lit(4.0 * phases.len() as f64) * T::epsilon();
+    if admissible && (sum - T::one()).abs() <= tolerance {
+        return Ok(());
+    }
     let mut sum = T::zero();
     for (k, (ph, &p)) in phases.iter().zip(pressures).enumerate() {
         if !(ph.alpha.is_finite() && ph.alpha > T::zero() && ph.alpha <= T::one()) {
@@ -279,7 +292,7 @@ fn validate<T: Real, E: HydroEos<T>>(phases: &[Phase<T, E>], pressures: &[T]) ->
         }
         sum += ph.alpha;
     }
-    if (sum - T::one()).abs() > T::lit(4.0 * phases.len() as f64) * T::epsilon() {
+    if (sum - T::one()).abs() > tolerance {
         return Err(StateError::new(
             "sum of volume fractions",
             sum.to_f64_lossy(),

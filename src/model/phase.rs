@@ -82,15 +82,6 @@ pub(crate) fn check_finite<T: Real>(name: &'static str, x: T) -> Result<(), Stat
     }
 }
 
-/// Whether every one of `values` is finite, by one floating-point comparison: `x * 0` is
-/// a zero for finite `x` and NaN for an infinite or NaN `x`, and a NaN survives the sum.
-/// The conversions test their values with it before running the named checks: LLVM
-/// compiles each `x.is_finite() && x > 0` to about 17 integer instructions.
-#[inline]
-pub(crate) fn all_finite<T: Real, const N: usize>(values: [T; N]) -> bool {
-    values.iter().fold(T::zero(), |sum, &x| sum + x * T::zero()) == T::zero()
-}
-
 /// Checked pressure of a phase from its density and hydrodynamic energy, naming the phase.
 #[inline]
 pub(crate) fn phase_pressure<T: Real, E: HydroEos<T>>(

@@ -1,14 +1,14 @@
 //! The paper's one-dimensional solid–fluid system (31).
 
 use super::phase::{
-    all_finite, check_finite, check_fraction, check_positive, fluid_jump, phase_pressure,
-    star_energy, two_phase_axisymmetric_source, two_phase_momenta,
-    two_phase_with_tangential_velocity,
+    check_finite, check_fraction, check_positive, fluid_jump, phase_pressure, star_energy,
+    two_phase_axisymmetric_source, two_phase_momenta, two_phase_with_tangential_velocity,
 };
 use super::{GhostFluid, Mechanics, Model, Profile, Star, Wall};
 use crate::eos::{HydroEos, StiffenedGas};
 use crate::error::check_param;
 use crate::material::hugoniot::PhaseJump;
+use crate::real::all_finite;
 use crate::shear::{PlaneDeviator, PlaneFinger, QuadraticShear, ShearEnergy};
 use crate::{Fluid, Real, Result, Solid, StateError};
 use nalgebra::{Matrix3, SVector};

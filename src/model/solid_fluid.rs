@@ -140,12 +140,13 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> SolidFluid<T, E, S> {
     }
 
     /// The primitive variables of a stored state without the pressures (left 0), with
-    /// the checks of [`Model::prim`] that come before them.
+    /// the checks of [`Model::prim`] that come before them (the pressure relaxation
+    /// checks its input with them too).
     ///
     /// The checks run as one test on the computed values ([`all_finite`] and the
     /// signs); only a state that fails it goes through the named checks, in their order,
     /// which find the first offending variable.
-    fn unpressured_prim(s: &SVector<T, 13>) -> Result<SVector<T, 12>, StateError> {
+    pub(crate) fn unpressured_prim(s: &SVector<T, 13>) -> Result<SVector<T, 12>, StateError> {
         let a_s = s[5];
         let (rs, rg) = (s[0] / a_s, s[1] / (T::one() - a_s));
         let rho = s[0] + s[1];

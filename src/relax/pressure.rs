@@ -7,7 +7,6 @@ use crate::mixture::{
     Equilibrium, Phase, equilibrate, equilibrate_two_stiffened_gases, mixture_pressure,
 };
 use crate::model::{Model, SolidFluid, TwoFluid, check_fraction, check_positive};
-use crate::real::all_finite;
 use crate::shear::ShearEnergy;
 use crate::{Error, Real, StateError};
 
@@ -197,27 +196,15 @@ impl<T: Real, S: ShearEnergy<T>> Relaxation<T, SolidFluid<T, StiffenedGas<T>, S>
         s: &mut <SolidFluid<T, StiffenedGas<T>, S> as Model<T>>::State,
         _dt: T,
     ) -> Result<(), StateError> {
-        let det = s[10] * (s[6] * s[9] - s[8] * s[7]);
-        // One test first; the named checks only for a state that fails it.
-        let z = T::zero();
-        let admissible = s[5] > z
-            && s[5] < T::one()
-            && s[0] > z
-            && s[1] > z
-            && det > z
-            && all_finite([s[0], s[1], det]);
-        if !admissible {
-            check_fraction("alpha_s", s[5])?;
-            check_positive("alpha_s_rho_s", s[0])?;
-            check_positive("alpha_g_rho_g", s[1])?;
-            check_positive("det E", det)?;
-        }
+        // The checks of the model's own conversion (volume fraction, partial densities,
+        // velocity, det E), which also gives the phase densities.
+        let w = SolidFluid::<T, StiffenedGas<T>, S>::unpressured_prim(s)?;
+        let (rs, rg) = (w[1], w[2]);
         let ee = model
             .solid()
             .shear()
             .plane_specific_energy(&SolidFluid::<T, StiffenedGas<T>, S>::finger_of_state(s));
         let eos = [*model.solid().eos(), *model.fluid().eos()];
-        let (rs, rg) = (s[0] / s[5], s[1] / (T::one() - s[5]));
         let predicted = [
             eos[0].pressure(rs, s[11] / s[0] - ee),
             eos[1].pressure(rg, s[12] / s[1]),

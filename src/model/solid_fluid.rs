@@ -146,6 +146,10 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> SolidFluid<T, E, S> {
     /// The checks run as one test on the computed values ([`all_finite`] and the
     /// signs); only a state that fails it goes through the named checks, in their order,
     /// which find the first offending variable.
+    // This and the conversions below are inlined into every caller (`docs/performance.md`,
+    // change 21): their results, up to a 256-byte local state inside a `Result`, are then
+    // built where the caller uses them instead of being returned through memory.
+    #[inline(always)]
     pub(crate) fn unpressured_prim(s: &SVector<T, 13>) -> Result<SVector<T, 12>, StateError> {
         let a_s = s[5];
         let (rs, rg) = (s[0] / a_s, s[1] / (T::one() - a_s));
@@ -175,6 +179,7 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> SolidFluid<T, E, S> {
     /// The primitive variables of a stored state with the solid's deviator and the
     /// phases' full specific energies `(e_s, e_g)`, from one evaluation of the shear
     /// energy (the errors of [`Model::prim`]).
+    #[inline(always)]
     fn prim_with_shear(&self, s: &SVector<T, 13>) -> Result<PrimWithShear<T>, StateError> {
         let mut w = Self::unpressured_prim(s)?;
         let (ee, dev) = self
@@ -187,6 +192,7 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> SolidFluid<T, E, S> {
 
     /// The phase pressures of stored state `s` into `w`, given the solid's specific shear
     /// energy `ee`; returns the phases' full specific energies `(e_s, e_g)`.
+    #[inline(always)]
     fn set_pressures(
         &self,
         w: &mut SVector<T, 12>,
@@ -412,6 +418,7 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> Model<T> for SolidFluid<T, E, S
         Ok(w)
     }
 
+    #[inline(always)]
     fn local(&self, w: &Self::Prim) -> Result<Self::Local, StateError> {
         self.check_local(w)?;
         let (ee, dev) = self
@@ -427,6 +434,7 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> Model<T> for SolidFluid<T, E, S
     /// The masses, momenta, cobasis and phase energies are those of `s` (not recomputed
     /// from the primitive variables); the total energy is that of the phases, as from
     /// [`Model::local`].
+    #[inline(always)]
     fn local_of_state(&self, s: &Self::State) -> Result<Self::Local, StateError> {
         let (w, dev, [es, eg]) = self.prim_with_shear(s)?;
         // What `local` checks besides is implied here: positive finite phase densities
@@ -479,6 +487,7 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> Model<T> for SolidFluid<T, E, S
 
     /// The coefficients need the pressures and the deviator, not the sound speeds or
     /// the energies.
+    #[inline(always)]
     fn nonconservative_of_state(
         &self,
         s: &Self::State,
@@ -487,6 +496,7 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> Model<T> for SolidFluid<T, E, S
         Ok(Self::coefficients(&w, dev.s11, dev.s12))
     }
 
+    #[inline(always)]
     fn star_state(&self, l: &Self::Local, star: &Star<T>) -> Self::State {
         let w = &l.prim;
         let (a_s, rs, rg, v, ps, pg) = (w[0], w[1], w[2], w[4], w[5], w[6]);

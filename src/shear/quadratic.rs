@@ -128,7 +128,7 @@ impl<T: Real> ShearEnergy<T> for QuadraticShear<T> {
 
     /// Closed form of (13): `Gbar^2` has entries `a^2 + b^2`, `b (a + c)`, `b^2 + c^2`,
     /// `d^2`, and `S = -mu (rho/rho_0) (dev Gbar^2 - dev Gbar)`.
-    #[inline]
+    #[inline(always)]
     fn plane_energy_and_stress(&self, rho: T, g: &PlaneFinger<T>) -> (T, PlaneDeviator<T>) {
         let [a, b, c, d] = Self::plane_unimodular(g);
         let one = T::one();

@@ -104,6 +104,7 @@ impl<T: Real, E: HydroEos<T>> Model<T> for TwoFluid<E> {
     ];
     const PRIM_NAMES: &'static [&'static str] = &["alpha1", "rho1", "rho2", "u", "v", "p1", "p2"];
 
+    #[inline(always)]
     fn prim(&self, s: &Self::State) -> Result<Self::Prim, StateError> {
         let a1 = s[5];
         check_fraction("alpha1", a1)?;
@@ -120,6 +121,7 @@ impl<T: Real, E: HydroEos<T>> Model<T> for TwoFluid<E> {
         Ok(SVector::from([a1, r1, r2, u, v, p1, p2]))
     }
 
+    #[inline(always)]
     fn local(&self, w: &Self::Prim) -> Result<Self::Local, StateError> {
         let (a1, r1, r2, u, v, p1, p2) = (w[0], w[1], w[2], w[3], w[4], w[5], w[6]);
         check_fraction("alpha1", a1)?;
@@ -143,6 +145,7 @@ impl<T: Real, E: HydroEos<T>> Model<T> for TwoFluid<E> {
     /// `prim` then the local state: every check of `local` is implied by `prim`'s
     /// (positive finite phase densities and admissible pressures by the checked
     /// pressures), so none is repeated.
+    #[inline(always)]
     fn local_of_state(&self, s: &Self::State) -> Result<Self::Local, StateError> {
         let w = self.prim(s)?;
         let c_sq = [0, 1].map(|k| self.eos[k].sound_speed_sq(w[1 + k], w[5 + k]));
@@ -187,6 +190,7 @@ impl<T: Real, E: HydroEos<T>> Model<T> for TwoFluid<E> {
     }
 
     /// The coefficients need only the primitive variables.
+    #[inline(always)]
     fn nonconservative_of_state(
         &self,
         s: &Self::State,
@@ -194,6 +198,7 @@ impl<T: Real, E: HydroEos<T>> Model<T> for TwoFluid<E> {
         self.prim(s).map(|w| coefficients(&w))
     }
 
+    #[inline(always)]
     fn star_state(&self, l: &Self::Local, star: &Star<T>) -> Self::State {
         let r = star.compression;
         let (a1, r1, r2, p1, p2) = (l.prim[0], l.prim[1], l.prim[2], l.prim[5], l.prim[6]);

@@ -2,6 +2,7 @@
 //! driver ([`super::Simulation`]) and every line of the 2D driver
 //! ([`super::PlaneSimulation`]).
 
+use super::isa::widest;
 use super::memo::{MemoSlices, recall};
 use super::{Boundary, Limiter, Reconstruction};
 use crate::model::{GhostFluid, Model, Vector};
@@ -69,8 +70,26 @@ impl<T: Real, M: Model<T>> Default for LineSweep<T, M> {
 
 impl<T: Real, M: Model<T>> LineSweep<T, M> {
     /// One hyperbolic step of the line `states` (validated as `interior`) into
-    /// `self.next`, with `ratio = dt / dx`; the relaxations are the caller's.
+    /// `self.next`, with `ratio = dt / dx`; the relaxations are the caller's. Compiled
+    /// for the processor's widest instruction set ([`super::isa`]).
     pub fn sweep<R: RiemannSolver<T, M>, X>(
+        &mut self,
+        num: &Numerics<'_, M, R, X>,
+        states: &[M::State],
+        interior: &[M::Local],
+        boundaries: [Boundary; 2],
+        ratio: T,
+    ) {
+        widest(
+            #[inline(always)]
+            || self.sweep_inlined(num, states, interior, boundaries, ratio),
+        );
+    }
+
+    /// The sweep, inlined into the kernel that [`widest`] compiles for each instruction
+    /// set.
+    #[inline(always)]
+    fn sweep_inlined<R: RiemannSolver<T, M>, X>(
         &mut self,
         num: &Numerics<'_, M, R, X>,
         states: &[M::State],
@@ -95,6 +114,7 @@ impl<T: Real, M: Model<T>> LineSweep<T, M> {
     }
 
     /// `locals` = left ghosts, interior, right ghosts.
+    #[inline(always)]
     fn fill_ghosts(&mut self, model: &M, interior: &[M::Local], boundaries: [Boundary; 2]) {
         let n = interior.len();
         let mirror = |l: &M::Local, wall| -> M::Local {
@@ -140,6 +160,7 @@ impl<T: Real, M: Model<T>> LineSweep<T, M> {
     /// Non-conservative coefficients of every extended cell, and the MUSCL–Hancock face
     /// states `minus`/`plus` of the cells where they apply (flagged in `reconstructed`;
     /// the others keep their first-order state); `half_step` is `dt / (2 dx)`.
+    #[inline(always)]
     fn reconstruct(&mut self, model: &M, reconstruction: Reconstruction, half_step: T) {
         let LineSweep {
             locals,
@@ -192,6 +213,7 @@ impl<T: Real, M: Model<T>> LineSweep<T, M> {
     }
 
     /// Riemann problems at the `n + 1` faces, two at ghost-fluid faces.
+    #[inline(always)]
     fn solve_faces<R: RiemannSolver<T, M>>(&mut self, model: &M, riemann: &R, n: usize) {
         let sliding = model.sliding();
         self.faces.clear();
@@ -239,6 +261,7 @@ impl<T: Real, M: Model<T>> LineSweep<T, M> {
     }
 
     /// The update (49)–(50) into `next`.
+    #[inline(always)]
     fn update(&mut self, states: &[M::State], ratio: T) {
         self.next.clear();
         for (i, s) in states.iter().enumerate() {
@@ -252,6 +275,7 @@ impl<T: Real, M: Model<T>> LineSweep<T, M> {
 
     /// Ghost-fluid step 3 (spec §4.2): a cell the interface crossed during the step takes
     /// the predicted tangential velocity of its upwind neighbour.
+    #[inline(always)]
     fn correct_crossed_cells(&mut self, model: &M, states: &[M::State]) {
         let n = self.next.len();
         let velocity = |s: &M::State| {
@@ -282,6 +306,7 @@ impl<T: Real, M: Model<T>> LineSweep<T, M> {
 /// written into `out`; returns whether it wrote the face states. It writes nothing, and
 /// the first-order values apply, where the slopes are zero or a reconstructed or
 /// predicted state is invalid (the coefficients then stay the centre's alone).
+#[inline(always)]
 fn hancock<T: Real, M: Model<T>>(
     model: &M,
     limiter: Limiter,
@@ -384,4 +409,107 @@ pub(crate) fn validate<T: Real, M: Model<T>>(
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::SolidFluid;
+    use crate::riemann::Hllc;
+    use crate::{Fluid, Solid, presets};
+    use nalgebra::SVector;
+
+    /// A line of copper and air with a strained cobasis, velocities and pressures that
+    /// vary from cell to cell, two solid–air contacts (sliding, swapped ghost fluid) and
+    /// a wall: every branch of the sweep (slopes, flat cells, equal neighbours, HLLC,
+    /// ghost-fluid faces, crossed cells, mirrored ghosts) is taken somewhere.
+    fn disturbed_line(model: &SolidFluid) -> Vec<<SolidFluid as Model<f64>>::State> {
+        let rho0 = model.solid().reference_density();
+        (0..96)
+            .map(|i| {
+                let x = i as f64 / 96.0;
+                let solid = (0.25..0.7).contains(&x);
+                // A stretch of air at rest, equal to the bit: flat cells, equal faces.
+                let flat = (0.8..0.9).contains(&x);
+                let wave = if flat { 0.0 } else { (37.0 * x).sin() };
+                let (alpha, rho_s) = if solid {
+                    (1.0 - 1e-4, rho0 * (1.0 + 0.01 * wave))
+                } else {
+                    (1e-4, rho0)
+                };
+                let j = (rho_s / rho0).cbrt();
+                let shear = if solid { 2e-3 * (11.0 * x).cos() } else { 0.0 };
+                let v = if flat { 0.0 } else { 40.0 * (5.0 * x).cos() };
+                let (u, p) = (300.0 * wave, 1e5 + 1e8 * wave.abs());
+                let w = SVector::from([
+                    alpha,
+                    rho_s,
+                    1.2 * (1.0 + 0.5 * wave.abs()),
+                    u,
+                    v,
+                    p,
+                    1e5 + 3e4 * wave.abs(),
+                    j,
+                    shear,
+                    0.5 * shear,
+                    j,
+                    j,
+                ]);
+                model.state(&model.local(&w).expect("admissible test state"))
+            })
+            .collect()
+    }
+
+    /// The sweep as [`LineSweep::sweep`] runs it (compiled for AVX2 on a processor that
+    /// has it, see [`super::super::isa`]) and as baseline x86-64 code (`sweep_inlined`
+    /// inlined into this test function, which has no target features) give the same
+    /// bits. On a processor without AVX2 both are the baseline code.
+    #[test]
+    fn the_sweep_gives_the_same_bits_on_every_instruction_set() {
+        let cu: Solid = presets::copper(presets::COPPER_YIELD_IMPACT).unwrap();
+        let air: Fluid = presets::air();
+        let model = SolidFluid::new(cu, air)
+            .with_sliding(0.5, Some(GhostFluid::Swapped))
+            .unwrap();
+        let states = disturbed_line(&model);
+        let interior: Vec<_> = states
+            .iter()
+            .map(|s| model.local_of_state(s).unwrap())
+            .collect();
+        let num = Numerics {
+            model: &model,
+            riemann: &Hllc,
+            relaxation: &(),
+            reconstruction: Reconstruction::Muscl(Limiter::Minmod),
+        };
+        let boundaries = [
+            Boundary::Wall(crate::model::Wall::Slip),
+            Boundary::Transmissive,
+        ];
+        let ratio = 0.4 / 6000.0 * 96.0;
+        let (mut widest, mut baseline) = (LineSweep::default(), LineSweep::default());
+        widest.sweep(&num, &states, &interior, boundaries, ratio);
+        baseline.sweep_inlined(&num, &states, &interior, boundaries, ratio);
+        let bits = |line: &LineSweep<f64, SolidFluid>| -> Vec<u64> {
+            line.next
+                .iter()
+                .flat_map(|s| s.iter().map(|x| x.to_bits()))
+                .collect()
+        };
+        assert_eq!(bits(&widest), bits(&baseline));
+        // The states did change: the comparison is not between two copies of the input.
+        assert!(
+            widest
+                .next
+                .iter()
+                .zip(&states)
+                .filter(|(a, b)| a != b)
+                .count()
+                > 50
+        );
+        // The branches named above were taken.
+        assert!(widest.reconstructed.iter().filter(|&&r| r).count() > 40);
+        assert!(widest.faces.iter().any(|f| f.left != f.right));
+        assert!(widest.reconstructed[80..86].iter().all(|&r| !r));
+    }
 }

@@ -23,6 +23,7 @@
 
 mod axisymmetric;
 mod driver;
+mod isa;
 mod line;
 mod memo;
 mod plane;

@@ -122,7 +122,7 @@ impl<T> Real for T where
 /// The state conversions and the relaxations test their values with it before running
 /// their named checks: LLVM compiles each `x.is_finite() && x > 0` to about 17 integer
 /// instructions.
-#[inline]
+#[inline(always)]
 pub(crate) fn all_finite<T: Real, const N: usize>(values: [T; N]) -> bool {
     values.iter().fold(T::zero(), |sum, &x| sum + x * T::zero()) == T::zero()
 }

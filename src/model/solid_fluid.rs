@@ -166,14 +166,23 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> SolidFluid<T, E, S> {
             && det > z
             && all_finite([s[0], s[1], u, v, det]);
         if !admissible {
-            check_fraction("alpha_s", a_s)?;
-            check_positive("alpha_s_rho_s", s[0])?;
-            check_positive("alpha_g_rho_g", s[1])?;
-            check_finite("u", u)?;
-            check_finite("v", v)?;
-            check_positive("det E", det)?;
+            Self::unpressured_error(a_s, s[0], s[1], u, v, det)?;
         }
         Ok(w)
+    }
+
+    /// The named checks of `unpressured_prim`, in their order, for a state that failed
+    /// its one-pass test. Out of line (and marked cold): an admissible state never runs
+    /// them, and inlined they would crowd the conversions' code.
+    #[cold]
+    #[inline(never)]
+    fn unpressured_error(a_s: T, ms: T, mg: T, u: T, v: T, det: T) -> Result<(), StateError> {
+        check_fraction("alpha_s", a_s)?;
+        check_positive("alpha_s_rho_s", ms)?;
+        check_positive("alpha_g_rho_g", mg)?;
+        check_finite("u", u)?;
+        check_finite("v", v)?;
+        check_positive("det E", det)
     }
 
     /// The primitive variables of a stored state with the solid's deviator and the
@@ -210,16 +219,25 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> SolidFluid<T, E, S> {
             && pg > eos_g.pressure_floor(rg)
             && all_finite([rs, rg, es_hydro, eg, ps, pg]);
         if !admissible {
-            phase_pressure(eos_s, "p_s", rs, es_hydro)?;
-            phase_pressure(eos_g, "p_g", rg, eg)?;
+            self.pressure_error([rs, rg], [es_hydro, eg])?;
         }
         w[5] = ps;
         w[6] = pg;
         Ok([es, eg])
     }
 
+    /// The named checks of `set_pressures` (cold, as `unpressured_error`).
+    #[cold]
+    #[inline(never)]
+    fn pressure_error(&self, [rs, rg]: [T; 2], [es, eg]: [T; 2]) -> Result<(), StateError> {
+        phase_pressure(self.solid.eos(), "p_s", rs, es)?;
+        phase_pressure(self.fluid.eos(), "p_g", rg, eg)?;
+        Ok(())
+    }
+
     /// The checks of [`Model::local`] on primitive variables: one test on all of them
     /// first, as in `unpressured_prim`, and the named checks only where it fails.
+    #[inline(always)]
     fn check_local(&self, w: &SVector<T, 12>) -> Result<(), StateError> {
         let (eos_s, eos_g) = (self.solid.eos(), self.fluid.eos());
         let (a_s, rs, rg, ps, pg) = (w[0], w[1], w[2], w[5], w[6]);
@@ -238,15 +256,25 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> SolidFluid<T, E, S> {
         if admissible {
             return Ok(());
         }
+        self.local_error(w)
+    }
+
+    /// The named checks of `check_local`, in their order (cold, as `unpressured_error`).
+    #[cold]
+    #[inline(never)]
+    fn local_error(&self, w: &SVector<T, 12>) -> Result<(), StateError> {
+        let (rs, rg, ps, pg) = (w[1], w[2], w[5], w[6]);
         Self::check_prim(w)?;
         let name = |mut e: StateError, variable: &'static str| {
             e.variable = variable.into();
             e
         };
-        eos_s
+        self.solid
+            .eos()
             .try_sound_speed_sq(rs, ps)
             .map_err(|e| name(e, "p_s"))?;
-        eos_g
+        self.fluid
+            .eos()
             .try_sound_speed_sq(rg, pg)
             .map_err(|e| name(e, "p_g"))?;
         Ok(())

@@ -421,8 +421,8 @@ mod tests {
 
     /// A line of copper and air with a strained cobasis, velocities and pressures that
     /// vary from cell to cell, two solid–air contacts (sliding, swapped ghost fluid) and
-    /// a wall: every branch of the sweep (slopes, flat cells, equal neighbours, HLLC,
-    /// ghost-fluid faces, crossed cells, mirrored ghosts) is taken somewhere.
+    /// a wall: the sweep's slopes, flat cells, faces between equal states, HLLC,
+    /// ghost-fluid faces and mirrored ghosts are all taken somewhere.
     fn disturbed_line(model: &SolidFluid) -> Vec<<SolidFluid as Model<f64>>::State> {
         let rho0 = model.solid().reference_density();
         (0..96)
@@ -486,7 +486,9 @@ mod tests {
             Boundary::Wall(crate::model::Wall::Slip),
             Boundary::Transmissive,
         ];
-        let ratio = 0.4 / 6000.0 * 96.0;
+        // dt / dx at a CFL number of about 0.35: the fastest waves, copper's longitudinal
+        // ones plus the flow, are below 6 km/s.
+        let ratio = 0.4 / 6000.0;
         let (mut widest, mut baseline) = (LineSweep::default(), LineSweep::default());
         widest.sweep(&num, &states, &interior, boundaries, ratio);
         baseline.sweep_inlined(&num, &states, &interior, boundaries, ratio);

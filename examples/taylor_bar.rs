@@ -63,20 +63,14 @@
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use solidfluid::geometry::{Shape, coverage};
-use solidfluid::model::{GhostFluid, SolidFluid, Wall};
+use solidfluid::Result;
+use solidfluid::model::Wall;
 use solidfluid::output::PvdSeries;
 use solidfluid::plot::{
     ColourScale, Curve, FieldMap, MapOptions, Panel, field_map_png, profiles_png,
 };
-use solidfluid::relax::{ImpactRelaxations, impact_relaxations};
-use solidfluid::riemann::Hllc;
 use solidfluid::scene::Progress;
-use solidfluid::scheme::{
-    Boundary, Geometry, Grid, Grid2, Limiter, PlaneBoundaries, PlaneSettings, PlaneSimulation,
-    Reconstruction, Splitting, TimeStepping,
-};
-use solidfluid::{Fluid, Result, Solid, presets};
+use solidfluid::scheme::TimeStepping;
 
 #[path = "common/args.rs"]
 mod args;
@@ -84,52 +78,43 @@ mod args;
 mod copper_air;
 #[path = "common/fields.rs"]
 mod fields;
+#[path = "common/taylor.rs"]
+mod taylor;
 use args::{Flags, unknown};
-use copper_air::{RHO_CU, cell};
 use fields::write_fields;
+use taylor::{
+    DEFORMED, INTERFACE, LENGTH, Measures, RADIUS, REST, ROD_R, Setup, Sim, initial_column_mass,
+    mixture_density, solid_rms_speed, solid_velocity,
+};
 
-const LENGTH: f64 = 35e-3;
-const RADIUS: f64 = 15e-3;
-const ROD_L: f64 = 32.4e-3;
-const ROD_R: f64 = 3.2e-3;
-const SPEED: f64 = 227.0;
-const REST: f64 = 5.0;
-const INTERFACE: f64 = 2000.0;
 const TIMES: [f64; 5] = [2.5e-6, 20e-6, 40e-6, 80e-6, 100e-6];
 
 struct Options {
-    cells: usize,
+    setup: Setup,
     end: f64,
     out: PathBuf,
-    threads: Option<usize>,
-    wall: Wall,
-    ghost_fluid: Option<GhostFluid>,
-    residual: f64,
 }
 
 fn options() -> Result<Options> {
     let mut o = Options {
-        cells: 700,
+        setup: Setup::paper(700),
         end: 100e-6,
         out: PathBuf::from("runs/taylor_bar"),
-        threads: None,
-        wall: Wall::Slip,
-        ghost_fluid: Some(GhostFluid::Swapped),
-        residual: 1e-4,
     };
     let mut flags = Flags::from_env();
     while let Some(flag) = flags.next_flag() {
         match flag.as_str() {
-            "--cells" => o.cells = flags.cells(&flag, 14)?,
+            "--cells" => o.setup.cells = flags.cells(&flag, 14)?,
             "--end" => o.end = flags.time(&flag)?,
             "--out" => o.out = PathBuf::from(flags.value(&flag)?),
-            "--threads" => o.threads = Some(flags.cells(&flag, 1)?),
+            "--threads" => o.setup.threads = Some(flags.cells(&flag, 1)?),
             "--wall" => {
-                o.wall = flags.choice(&flag, &[("slip", Wall::Slip), ("noslip", Wall::NoSlip)])?
+                o.setup.wall =
+                    flags.choice(&flag, &[("slip", Wall::Slip), ("noslip", Wall::NoSlip)])?
             }
-            "--ghost-fluid" => o.ghost_fluid = flags.ghost_fluid(&flag)?,
+            "--ghost-fluid" => o.setup.ghost_fluid = flags.ghost_fluid(&flag)?,
             "--residual" => {
-                o.residual = flags.parsed(
+                o.setup.residual = flags.parsed(
                     &flag,
                     |&a: &f64| a > 0.0 && a <= 1e-2,
                     "a fraction in (0, 0.01]",
@@ -145,160 +130,6 @@ fn options() -> Result<Options> {
         }
     }
     Ok(o)
-}
-
-type Relax = ImpactRelaxations<f64>;
-type Sim = PlaneSimulation<f64, SolidFluid, Hllc, Relax>;
-
-fn simulation(o: &Options) -> Result<Sim> {
-    let cu: Solid = presets::copper(presets::COPPER_YIELD_TAYLOR_BAR)?;
-    let air: Fluid = presets::air();
-    let model = SolidFluid::new(cu, air).with_sliding(0.5, o.ghost_fluid)?;
-    let (nx, ny) = (o.cells, (3 * o.cells + 3) / 7);
-    let grid = Grid2::new(Grid::new(0.0, LENGTH, nx)?, Grid::new(0.0, RADIUS, ny)?);
-    let h = [grid.x.dx(), grid.y.dx()];
-    let rod = Shape::rectangle([0.0, ROD_L], [0.0, ROD_R])?;
-    let states = coverage(&rod, [0.0, 0.0], h, [nx, ny], 4)?
-        .iter()
-        .map(|&f| cell(&model, f, f, -SPEED, o.residual))
-        .collect::<Result<Vec<_>>>()?;
-    let relax = impact_relaxations();
-    let axis = Boundary::Wall(Wall::Slip);
-    let settings = PlaneSettings {
-        reconstruction: Reconstruction::Muscl(Limiter::Minmod),
-        cfl: 0.8,
-        boundaries: PlaneBoundaries {
-            x: [Boundary::Wall(o.wall), Boundary::Transmissive],
-            y: [axis, Boundary::Transmissive],
-        },
-        splitting: Splitting::Alternating,
-        threads: o.threads,
-        geometry: Geometry::Axisymmetric,
-    };
-    PlaneSimulation::new(model, Hllc, relax, grid, settings, states)
-}
-
-/// The solid's mean axial velocity: its momentum over its mass (m/s).
-fn solid_velocity(sim: &Sim) -> f64 {
-    let nx = sim.grid().x.cells();
-    let (mut p, mut m) = (0.0, 0.0);
-    for (c, s) in sim.states().iter().enumerate() {
-        let r = sim.grid().y.centre(c / nx);
-        p += s[2] * s[0] / (s[0] + s[1]) * r;
-        m += s[0] * r;
-    }
-    p / m
-}
-
-/// The solid's root-mean-square speed, `sqrt(sum m_s |v|^2 / sum m_s)` (m/s): zero only
-/// when every part of the solid is at rest, elastic ringing included.
-fn solid_rms_speed(sim: &Sim) -> f64 {
-    let nx = sim.grid().x.cells();
-    let (mut e, mut m) = (0.0, 0.0);
-    for (c, s) in sim.states().iter().enumerate() {
-        let r = sim.grid().y.centre(c / nx);
-        let rho = s[0] + s[1];
-        e += s[0] * r * (s[2] * s[2] + s[3] * s[3]) / (rho * rho);
-        m += s[0] * r;
-    }
-    (e / m).sqrt()
-}
-
-/// The solid mass per unit length of each axial column, `sum_j alpha_s rho_s 2 pi r_j dr`
-/// (kg/m).
-fn column_masses(sim: &Sim) -> Vec<f64> {
-    let g = sim.grid();
-    let (nx, ny) = g.cells();
-    let w = 2.0 * std::f64::consts::PI * g.y.dx();
-    (0..nx)
-        .map(|i| {
-            (0..ny)
-                .map(|j| sim.states()[g.index(i, j)][0] * g.y.centre(j) * w)
-                .sum()
-        })
-        .collect()
-}
-
-/// Where `f` falls through `level` last along `values` at the positions `centre(i)`
-/// (linear interpolation), or `None` if it never reaches it.
-fn last_crossing(values: &[f64], level: f64, centre: impl Fn(usize) -> f64) -> Option<f64> {
-    let i = values.iter().rposition(|&v| v >= level)?;
-    if i + 1 == values.len() {
-        return Some(centre(i));
-    }
-    let f = (values[i] - level) / (values[i] - values[i + 1]);
-    Some(centre(i) + f * (centre(i + 1) - centre(i)))
-}
-
-/// The axial compression above which a column counts as deformed in the mass measure of
-/// `X`: 2 %, about five times the largest elastic axial strain, `sigma_Y / E = 0.42 %`.
-const DEFORMED: f64 = 0.02;
-
-/// The lengths measured on the fields, and Taylor's yield strength from each `X`.
-struct Measures {
-    /// Final length `L1` on the axis (m).
-    l1: f64,
-    /// Undeformed length by the solid's mass per unit length (m).
-    x_mass: f64,
-    /// Undeformed length by the 2000 kg/m3 contour with a two-cell tolerance (m).
-    x_contour: f64,
-    /// Each column's axial compression `m / m0 - 1`.
-    compression: Vec<f64>,
-    /// Each column's interface radius `R(x)` (m; 0 where the density never reaches the level).
-    radius: Vec<f64>,
-}
-
-/// The mixture density of every cell (row-major, kg/m³).
-fn mixture_density(sim: &Sim) -> Result<Vec<f64>> {
-    Ok(sim.profiles()?.iter().map(|r| r.0.rho).collect())
-}
-
-/// Taylor's formula `sigma_Y = rho U^2 (L - X) / (2 (L - L1) ln(L / X))` (Pa).
-fn taylor_yield(l1: f64, x: f64) -> f64 {
-    RHO_CU * SPEED * SPEED * (ROD_L - x) / (2.0 * (ROD_L - l1) * (ROD_L / x).ln())
-}
-
-impl Measures {
-    /// Measures `sim`, with its mixture densities `rho` (row-major), whose columns held
-    /// the solid mass per unit length `m0` at the start.
-    fn new(sim: &Sim, rho: &[f64], m0: f64) -> Self {
-        let g = sim.grid();
-        let (nx, ny) = g.cells();
-        let l1 = last_crossing(&rho[..nx], INTERFACE, |i| g.x.centre(i)).unwrap_or(0.0);
-        let radius: Vec<f64> = (0..nx)
-            .map(|i| {
-                let column: Vec<f64> = (0..ny).map(|j| rho[g.index(i, j)]).collect();
-                last_crossing(&column, INTERFACE, |j| g.y.centre(j)).unwrap_or(0.0)
-            })
-            .collect();
-        let compression: Vec<f64> = column_masses(sim).iter().map(|m| m / m0 - 1.0).collect();
-        // Walking from the free end toward the wall, the first column that is deformed.
-        let undeformed = |deformed: &dyn Fn(usize) -> bool| {
-            let x_b = (0..nx)
-                .rev()
-                .find(|&i| g.x.centre(i) < l1 && deformed(i))
-                .map_or(0.0, |i| g.x.centre(i));
-            l1 - x_b
-        };
-        let tolerance = 2.0 * g.y.dx();
-        Measures {
-            l1,
-            x_mass: undeformed(&|i| compression[i] > DEFORMED),
-            x_contour: undeformed(&|i| radius[i] > ROD_R + tolerance),
-            compression,
-            radius,
-        }
-    }
-
-    /// Taylor's yield strength with the mass measure of `X` (Pa).
-    fn sigma_mass(&self) -> f64 {
-        taylor_yield(self.l1, self.x_mass)
-    }
-
-    /// Taylor's yield strength with the contour measure of `X` (Pa).
-    fn sigma_contour(&self) -> f64 {
-        taylor_yield(self.l1, self.x_contour)
-    }
 }
 
 /// Prints `alpha_s`, the mixture density and the pressure of the radial rows `0..4` in
@@ -442,19 +273,19 @@ fn report(label: &str, t: f64, velocity: f64, m: &Measures, dr: f64) {
 fn main() -> Result<()> {
     let o = options()?;
     std::fs::create_dir_all(&o.out)?;
-    let mut sim = simulation(&o)?;
+    let mut sim = o.setup.simulation()?;
     let (nx, ny) = sim.grid().cells();
     let dr = sim.grid().y.dx();
     println!(
         "Taylor bar: {nx}×{ny} cells ({:.0} µm), wall {:?}, ghost fluid {:?}, residual {:e}, \
          to {:.0} us (measured when the solid is below {REST} m/s)",
         sim.grid().x.dx() * 1e6,
-        o.wall,
-        o.ghost_fluid,
-        o.residual,
+        o.setup.wall,
+        o.setup.ghost_fluid,
+        o.setup.residual,
         o.end * 1e6
     );
-    let m0 = column_masses(&sim)[nx * 16 / 35];
+    let m0 = initial_column_mass(&sim);
     let mut series = PvdSeries::new(o.out.join("fields.pvd"));
     let start = Instant::now();
     let mut bar = Progress::new(true, o.end);

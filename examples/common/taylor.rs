@@ -1,0 +1,228 @@
+//! The paper's Taylor bar (Favrie & Gavrilyuk 2012, §6.3; model spec §8.3), shared by
+//! `taylor_bar` (the full run with its figures) and `speed_accuracy` (its cost against
+//! the error of the final length): the scene, the rest criterion and the measures of
+//! the deformed rod. The example that includes it includes `copper_air.rs` as
+//! `copper_air` too.
+#![allow(dead_code)]
+
+use crate::copper_air::{RHO_CU, cell};
+use solidfluid::geometry::{Shape, coverage};
+use solidfluid::model::{GhostFluid, SolidFluid, Wall};
+use solidfluid::relax::{ImpactRelaxations, impact_relaxations};
+use solidfluid::riemann::Hllc;
+use solidfluid::scheme::{
+    Boundary, Geometry, Grid, Grid2, Limiter, PlaneBoundaries, PlaneSettings, PlaneSimulation,
+    Reconstruction, Splitting,
+};
+use solidfluid::{Fluid, Result, Solid, presets};
+
+/// Axial length of the domain (m).
+pub const LENGTH: f64 = 35e-3;
+/// Radial extent of the domain (m).
+pub const RADIUS: f64 = 15e-3;
+/// The rod's initial length (m).
+pub const ROD_L: f64 = 32.4e-3;
+/// The rod's initial radius (m).
+pub const ROD_R: f64 = 3.2e-3;
+/// The impact speed (m/s).
+pub const SPEED: f64 = 227.0;
+/// The rod is at rest when the solid's mean axial velocity is below this (m/s).
+pub const REST: f64 = 5.0;
+/// The mixture density that marks the interface (kg/m³).
+pub const INTERFACE: f64 = 2000.0;
+/// The axial compression above which a column counts as deformed in the mass measure of
+/// `X`: 2 %, about five times the largest elastic axial strain, `sigma_Y / E = 0.42 %`.
+pub const DEFORMED: f64 = 0.02;
+
+/// The relaxations of the paper's impact scenes.
+pub type Relax = ImpactRelaxations<f64>;
+/// The simulation of the scene.
+pub type Sim = PlaneSimulation<f64, SolidFluid, Hllc, Relax>;
+
+/// The settings a run of the scene may change.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Setup {
+    /// Axial cells; the radial ones are `round(3 cells / 7)`, so the cells are square.
+    pub cells: usize,
+    /// Threads of the step (`None`: all cores).
+    pub threads: Option<usize>,
+    /// The wall at `x = 0`.
+    pub wall: Wall,
+    /// Sliding at solid–air faces with this ghost fluid (`None`: the `sigma*_12 = 0`
+    /// switch only).
+    pub ghost_fluid: Option<GhostFluid>,
+    /// Residual volume fraction of the phase absent from a cell.
+    pub residual: f64,
+    /// The reconstruction of the sweeps.
+    pub reconstruction: Reconstruction,
+}
+
+impl Setup {
+    /// The paper's settings on `cells` axial cells: slip wall, the swapped ghost fluid,
+    /// residual fractions 1e-4, MUSCL–Hancock with minmod, all cores.
+    pub fn paper(cells: usize) -> Self {
+        Setup {
+            cells,
+            threads: None,
+            wall: Wall::Slip,
+            ghost_fluid: Some(GhostFluid::Swapped),
+            residual: 1e-4,
+            reconstruction: Reconstruction::Muscl(Limiter::Minmod),
+        }
+    }
+
+    /// The simulation at `t = 0`: the rod on `x` in `[0, ROD_L]`, `r < ROD_R` moving at
+    /// `-SPEED` toward the wall at `x = 0`, in air; HLLC, CFL 0.8, alternating splitting;
+    /// the axis a slip wall, the far sides transmissive. Cells cut by the rod's surface
+    /// take the area fraction it covers (4 × 4 sub-samples).
+    pub fn simulation(&self) -> Result<Sim> {
+        let cu: Solid = presets::copper(presets::COPPER_YIELD_TAYLOR_BAR)?;
+        let air: Fluid = presets::air();
+        let model = SolidFluid::new(cu, air).with_sliding(0.5, self.ghost_fluid)?;
+        let (nx, ny) = (self.cells, (3 * self.cells + 3) / 7);
+        let grid = Grid2::new(Grid::new(0.0, LENGTH, nx)?, Grid::new(0.0, RADIUS, ny)?);
+        let h = [grid.x.dx(), grid.y.dx()];
+        let rod = Shape::rectangle([0.0, ROD_L], [0.0, ROD_R])?;
+        let states = coverage(&rod, [0.0, 0.0], h, [nx, ny], 4)?
+            .iter()
+            .map(|&f| cell(&model, f, f, -SPEED, self.residual))
+            .collect::<Result<Vec<_>>>()?;
+        let settings = PlaneSettings {
+            reconstruction: self.reconstruction,
+            cfl: 0.8,
+            boundaries: PlaneBoundaries {
+                x: [Boundary::Wall(self.wall), Boundary::Transmissive],
+                y: [Boundary::Wall(Wall::Slip), Boundary::Transmissive],
+            },
+            splitting: Splitting::Alternating,
+            threads: self.threads,
+            geometry: Geometry::Axisymmetric,
+        };
+        PlaneSimulation::new(model, Hllc, impact_relaxations(), grid, settings, states)
+    }
+}
+
+/// The solid's mean axial velocity: its momentum over its mass (m/s).
+pub fn solid_velocity(sim: &Sim) -> f64 {
+    let nx = sim.grid().x.cells();
+    let (mut p, mut m) = (0.0, 0.0);
+    for (c, s) in sim.states().iter().enumerate() {
+        let r = sim.grid().y.centre(c / nx);
+        p += s[2] * s[0] / (s[0] + s[1]) * r;
+        m += s[0] * r;
+    }
+    p / m
+}
+
+/// The solid's root-mean-square speed, `sqrt(sum m_s |v|^2 / sum m_s)` (m/s): zero only
+/// when every part of the solid is at rest, elastic ringing included.
+pub fn solid_rms_speed(sim: &Sim) -> f64 {
+    let nx = sim.grid().x.cells();
+    let (mut e, mut m) = (0.0, 0.0);
+    for (c, s) in sim.states().iter().enumerate() {
+        let r = sim.grid().y.centre(c / nx);
+        let rho = s[0] + s[1];
+        e += s[0] * r * (s[2] * s[2] + s[3] * s[3]) / (rho * rho);
+        m += s[0] * r;
+    }
+    (e / m).sqrt()
+}
+
+/// The solid mass per unit length of each axial column, `sum_j alpha_s rho_s 2 pi r_j dr`
+/// (kg/m).
+pub fn column_masses(sim: &Sim) -> Vec<f64> {
+    let g = sim.grid();
+    let (nx, ny) = g.cells();
+    let w = 2.0 * std::f64::consts::PI * g.y.dx();
+    (0..nx)
+        .map(|i| {
+            (0..ny)
+                .map(|j| sim.states()[g.index(i, j)][0] * g.y.centre(j) * w)
+                .sum()
+        })
+        .collect()
+}
+
+/// The solid mass per unit length of the undisturbed rod: that of the column at
+/// `x = 16 mm` at the start (kg/m).
+pub fn initial_column_mass(sim: &Sim) -> f64 {
+    column_masses(sim)[sim.grid().x.cells() * 16 / 35]
+}
+
+/// Where `f` falls through `level` last along `values` at the positions `centre(i)`
+/// (linear interpolation), or `None` if it never reaches it.
+fn last_crossing(values: &[f64], level: f64, centre: impl Fn(usize) -> f64) -> Option<f64> {
+    let i = values.iter().rposition(|&v| v >= level)?;
+    if i + 1 == values.len() {
+        return Some(centre(i));
+    }
+    let f = (values[i] - level) / (values[i] - values[i + 1]);
+    Some(centre(i) + f * (centre(i + 1) - centre(i)))
+}
+
+/// The mixture density of every cell (row-major, kg/m³).
+pub fn mixture_density(sim: &Sim) -> Result<Vec<f64>> {
+    Ok(sim.profiles()?.iter().map(|r| r.0.rho).collect())
+}
+
+/// Taylor's formula `sigma_Y = rho U^2 (L - X) / (2 (L - L1) ln(L / X))` (Pa).
+pub fn taylor_yield(l1: f64, x: f64) -> f64 {
+    RHO_CU * SPEED * SPEED * (ROD_L - x) / (2.0 * (ROD_L - l1) * (ROD_L / x).ln())
+}
+
+/// The lengths measured on the fields, and Taylor's yield strength from each `X`.
+pub struct Measures {
+    /// Final length `L1` on the axis (m).
+    pub l1: f64,
+    /// Undeformed length by the solid's mass per unit length (m).
+    pub x_mass: f64,
+    /// Undeformed length by the 2000 kg/m3 contour with a two-cell tolerance (m).
+    pub x_contour: f64,
+    /// Each column's axial compression `m / m0 - 1`.
+    pub compression: Vec<f64>,
+    /// Each column's interface radius `R(x)` (m; 0 where the density never reaches the level).
+    pub radius: Vec<f64>,
+}
+
+impl Measures {
+    /// Measures `sim`, with its mixture densities `rho` (row-major), whose columns held
+    /// the solid mass per unit length `m0` at the start.
+    pub fn new(sim: &Sim, rho: &[f64], m0: f64) -> Self {
+        let g = sim.grid();
+        let (nx, ny) = g.cells();
+        let l1 = last_crossing(&rho[..nx], INTERFACE, |i| g.x.centre(i)).unwrap_or(0.0);
+        let radius: Vec<f64> = (0..nx)
+            .map(|i| {
+                let column: Vec<f64> = (0..ny).map(|j| rho[g.index(i, j)]).collect();
+                last_crossing(&column, INTERFACE, |j| g.y.centre(j)).unwrap_or(0.0)
+            })
+            .collect();
+        let compression: Vec<f64> = column_masses(sim).iter().map(|m| m / m0 - 1.0).collect();
+        // Walking from the free end toward the wall, the first column that is deformed.
+        let undeformed = |deformed: &dyn Fn(usize) -> bool| {
+            let x_b = (0..nx)
+                .rev()
+                .find(|&i| g.x.centre(i) < l1 && deformed(i))
+                .map_or(0.0, |i| g.x.centre(i));
+            l1 - x_b
+        };
+        let tolerance = 2.0 * g.y.dx();
+        Measures {
+            l1,
+            x_mass: undeformed(&|i| compression[i] > DEFORMED),
+            x_contour: undeformed(&|i| radius[i] > ROD_R + tolerance),
+            compression,
+            radius,
+        }
+    }
+
+    /// Taylor's yield strength with the mass measure of `X` (Pa).
+    pub fn sigma_mass(&self) -> f64 {
+        taylor_yield(self.l1, self.x_mass)
+    }
+
+    /// Taylor's yield strength with the contour measure of `X` (Pa).
+    pub fn sigma_contour(&self) -> f64 {
+        taylor_yield(self.l1, self.x_contour)
+    }
+}

@@ -1,7 +1,7 @@
 //! The speed–accuracy study: what each numerical knob costs and what it buys.
 //!
 //! ```text
-//! cargo run --release --example speed_accuracy                 # the full study (about 10 min)
+//! cargo run --release --example speed_accuracy                 # the full study (about 7 min)
 //! cargo run --release --example speed_accuracy -- --quick      # a reduced set (under a minute)
 //! cargo run --release --example speed_accuracy -- --repeats 5 --out runs/speed_accuracy
 //! cargo run --release --example speed_accuracy -- --update-doc docs/speed-accuracy.md
@@ -26,8 +26,17 @@
 //!   cached in the output folder), and the relative errors of the plastic plateau
 //!   (`sigma_11`, `u` at 0.5 us) and of the HEL (at 1 us) against the closed forms of the
 //!   model spec §9.3, measured as `tests/wilkins.rs` does.
-//! - A 2D two-fluid gas explosion on 140 x 140 cells, on 1 and 2 threads: cost only, and
-//!   whether the two results are identical bit for bit.
+//! - The paper's Taylor bar (axisymmetric, full solid–fluid model, `examples/taylor_bar.rs`
+//!   with the paper's settings, on 2 threads): the relative error of the final length `L1`
+//!   (on the axis, when the rod is at rest) against the finest grid run, the paper's
+//!   700 x 300 ([`TAYLOR_L1_REFERENCE`]; that run takes about 34 minutes on the two cores,
+//!   so the study does not repeat it), at 70 x 30 to 280 x 120 cells (70 x 30 with
+//!   `--quick`), MUSCL and first order, and on 1 and 2 threads; with Taylor's yield
+//!   strength from `X` by mass for reference (the input is 490 MPa).
+//! - A 2D two-fluid gas explosion on 140 x 140 cells, on 1 and 2 threads: cost only.
+//!
+//! Every 2D point run on 2 threads is compared bit for bit with the same point on one
+//! thread, where the plan has it (the column "identical to 1 thread").
 //!
 //! **Knobs**, each varied from the baseline HLLC, MUSCL–Hancock + minmod, CFL 0.8, residual
 //! volume fraction 1e-6, `f64`, instantaneous plastic relaxation: resolution (100 to
@@ -38,7 +47,7 @@
 //! stiffened gas with zero shear modulus and no yield strength, which the model allows).
 //!
 //! The wall time is taken with `Instant` around the time stepping only (not the set-up
-//! and not the output of profiles). Output: `results.csv` (every point: knobs, steps,
+//! and not the output of profiles; the Taylor bar's from the start to rest). Output: `results.csv` (every point: knobs, steps,
 //! repeats, min/median/max wall time, cell-updates per second, errors, or the failure),
 //! `tables.md` (the same as markdown, the recommendation table and the noise of the
 //! repeats; the block pasted into `docs/speed-accuracy.md`) and `speed_accuracy.png`
@@ -64,6 +73,11 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
+#[path = "common/copper_air.rs"]
+mod copper_air;
+#[path = "common/taylor.rs"]
+mod taylor;
+
 type Res<T> = std::result::Result<T, Box<dyn Error>>;
 
 /// The baseline CFL number and residual volume fraction.
@@ -79,6 +93,13 @@ const XC: f64 = 0.01;
 const U_PLATE: f64 = 800.0;
 const T_PLATEAU: f64 = 0.5e-6;
 const T_PROFILE: f64 = 1e-6;
+/// Taylor bar: the final length `L1` at rest on the paper's 700 x 300 grid (m), the
+/// finest run: `cargo run --release --example taylor_bar -- --cells 700 --threads 2`
+/// (commit 6922c42, 2028 s; its summary line's `L1_mm`, `docs/validation.md`). Rerun it
+/// after a change to the numerics and put its value here.
+const TAYLOR_L1_REFERENCE: f64 = 22.686e-3;
+/// Taylor bar: a run that is not at rest by this time (s) fails.
+const TAYLOR_END: f64 = 100e-6;
 /// Markers of the generated block in the documentation.
 const BEGIN: &str = "<!-- speed_accuracy:begin -->";
 const END: &str = "<!-- speed_accuracy:end -->";
@@ -89,6 +110,7 @@ enum Problem {
     Toro1,
     WaterAir,
     Wilkins,
+    TaylorBar,
     Explosion,
 }
 
@@ -98,6 +120,7 @@ impl Problem {
             Problem::Toro1 => "Toro 1 (Sod)",
             Problem::WaterAir => "water-air tube",
             Problem::Wilkins => "Wilkins' plate",
+            Problem::TaylorBar => "Taylor bar",
             Problem::Explosion => "2D gas explosion 140x140",
         }
     }
@@ -106,6 +129,7 @@ impl Problem {
         match self {
             Problem::Toro1 | Problem::WaterAir => "rel. L1(rho) vs exact",
             Problem::Wilkins => "rel. L1(sigma11) at 1 us vs fine grid",
+            Problem::TaylorBar => "rel. error of L1 at rest vs 700x300",
             Problem::Explosion => "-",
         }
     }
@@ -186,20 +210,21 @@ struct Knobs {
 
 impl Knobs {
     fn baseline(problem: Problem, cells: usize) -> Self {
+        let taylor = problem == Problem::TaylorBar;
         Knobs {
             cells,
             reconstruction: Reconstruction::Muscl(Limiter::Minmod),
             solver: Solver::Hllc,
             cfl: CFL,
-            eps: EPS,
+            eps: if taylor { 1e-4 } else { EPS },
             precision: Precision::F64,
             model: match problem {
                 Problem::Toro1 => ModelKind::Euler,
                 Problem::WaterAir | Problem::Explosion => ModelKind::TwoFluid,
-                Problem::Wilkins => ModelKind::SolidFluid,
+                Problem::Wilkins | Problem::TaylorBar => ModelKind::SolidFluid,
             },
             plastic: Plastic::Instantaneous,
-            threads: 1,
+            threads: if taylor { 2 } else { 1 },
         }
     }
 
@@ -238,7 +263,10 @@ impl Knobs {
                 Plastic::Ode => ", ode",
             });
         }
-        if problem == Problem::Explosion {
+        if problem == Problem::TaylorBar {
+            write!(s, ", {}x{}", self.cells, (3 * self.cells + 3) / 7).unwrap();
+        }
+        if matches!(problem, Problem::Explosion | Problem::TaylorBar) {
             write!(s, ", {} thread(s)", self.threads).unwrap();
         }
         s
@@ -262,6 +290,8 @@ struct Outcome {
     cell_steps: usize,
     /// The final stored states, for the bit-for-bit comparison of the 2D runs.
     states: Vec<f64>,
+    /// Taylor bar: `L1` (m) and Taylor's `sigma_Y` with `X` by mass (Pa), at rest.
+    lengths: Option<(f64, f64)>,
 }
 
 fn samples<T: Real>(profiles: &[(T, Profile<T>)]) -> Vec<Sample> {
@@ -303,6 +333,7 @@ fn run_1d<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>(
         wall,
         cell_steps: sim.steps() * grid.cells(),
         states: Vec::new(),
+        lengths: None,
     })
 }
 
@@ -496,6 +527,40 @@ fn run_explosion(k: &Knobs, steps: usize) -> Res<Outcome> {
             .iter()
             .flat_map(|s| s.iter().copied())
             .collect(),
+        lengths: None,
+    })
+}
+
+/// The Taylor bar with the paper's settings but for the cells, the reconstruction and the
+/// threads of `k`, from the start until the rod is at rest (its solid's mean axial
+/// velocity below 5 m/s); `L1` and `sigma_Y` measured there.
+fn run_taylor(k: &Knobs) -> Res<Outcome> {
+    let setup = taylor::Setup {
+        threads: Some(k.threads),
+        reconstruction: k.reconstruction,
+        ..taylor::Setup::paper(k.cells)
+    };
+    let mut sim = setup.simulation()?;
+    let m0 = taylor::initial_column_mass(&sim);
+    let start = Instant::now();
+    while taylor::solid_velocity(&sim).abs() >= taylor::REST {
+        if sim.time() >= TAYLOR_END {
+            return Err(format!("not at rest by {:.0} us", TAYLOR_END * 1e6).into());
+        }
+        sim.advance(TAYLOR_END)?;
+    }
+    let wall = start.elapsed().as_secs_f64();
+    let m = taylor::Measures::new(&sim, &taylor::mixture_density(&sim)?, m0);
+    Ok(Outcome {
+        snapshots: Vec::new(),
+        wall,
+        cell_steps: sim.steps() * sim.grid().len(),
+        states: sim
+            .states()
+            .iter()
+            .flat_map(|s| s.iter().copied())
+            .collect(),
+        lengths: Some((m.l1, m.sigma_mass())),
     })
 }
 
@@ -655,8 +720,12 @@ struct Measured {
     walls: Vec<f64>,
     cell_steps: usize,
     error: Option<f64>,
-    /// Wilkins: plateau `sigma_11`, plateau `u`, HEL; explosion: identical to 1 thread.
+    /// Wilkins: plateau `sigma_11`, plateau `u`, HEL; Taylor bar: `L1` (mm), `sigma_Y`
+    /// (MPa); the 2D problems end with "identical to 1 thread" (1 or 0; `None` until
+    /// [`compare_threads`] has compared).
     extra: Vec<Option<f64>>,
+    /// The final states of a 2D run.
+    states: Vec<f64>,
 }
 
 impl Measured {
@@ -690,6 +759,7 @@ fn measure(
             (Problem::Wilkins, Precision::F64) => run_wilkins::<f64>(k),
             (Problem::Wilkins, Precision::F32) => run_wilkins::<f32>(k),
             (Problem::Explosion, _) => run_explosion(k, explosion_steps),
+            (Problem::TaylorBar, _) => run_taylor(k),
             (_, Precision::F64) => run_tube::<f64>(&tube(problem), k),
             (_, Precision::F32) => run_tube::<f32>(&tube(problem), k),
         }
@@ -715,20 +785,50 @@ fn measure(
             let extra = wilkins_measures(&first.snapshots[0], one)?;
             (Some(error), extra.to_vec())
         }
-        Problem::Explosion => {
-            let mut single = *k;
-            single.threads = 1;
-            let same =
-                k.threads == 1 || run_explosion(&single, explosion_steps)?.states == first.states;
-            (None, vec![Some(if same { 1.0 } else { 0.0 })])
+        Problem::TaylorBar => {
+            let (l1, sigma) = first.lengths.ok_or("no lengths measured")?;
+            let error = (l1 - TAYLOR_L1_REFERENCE).abs() / TAYLOR_L1_REFERENCE;
+            (Some(error), vec![Some(l1 * 1e3), Some(sigma * 1e-6), None])
         }
+        Problem::Explosion => (None, vec![None]),
     };
     Ok(Measured {
         walls,
         cell_steps: first.cell_steps,
         error,
         extra,
+        states: first.states,
     })
+}
+
+/// Sets the last extra of every 2D point on more than one thread: whether its final
+/// states are bit for bit those of the same point on one thread (where the plan has it).
+fn compare_threads(points: &mut [Point]) {
+    for i in 0..points.len() {
+        let (problem, knobs) = (points[i].problem, points[i].knobs);
+        if knobs.threads < 2 {
+            continue;
+        }
+        let single = Knobs {
+            threads: 1,
+            ..knobs
+        };
+        let states = points
+            .iter()
+            .find(|q| q.problem == problem && q.knobs == single)
+            .and_then(|q| q.result.as_ref().ok())
+            .map(|m| m.states.clone());
+        if let (Some(states), Ok(m)) = (states, points[i].result.as_mut()) {
+            let same = states.len() == m.states.len()
+                && states
+                    .iter()
+                    .zip(&m.states)
+                    .all(|(a, b)| a.to_bits() == b.to_bits());
+            if let Some(last) = m.extra.last_mut() {
+                *last = Some(if same { 1.0 } else { 0.0 });
+            }
+        }
+    }
 }
 
 /// The study's plan: problem, knob family and settings of every point.
@@ -798,6 +898,30 @@ fn plan(quick: bool) -> Vec<(Problem, &'static str, Knobs)> {
                 out.push((problem, "residual fraction", Knobs { eps, ..base(at) }));
             }
         }
+    }
+    // The Taylor bar: resolution at both orders, and threads at `threads_at`.
+    let (taylor_ladder, threads_at): (&[usize], usize) = if quick {
+        (&[70], 70)
+    } else {
+        (&[70, 140, 280], 140)
+    };
+    let taylor = |cells| Knobs::baseline(Problem::TaylorBar, cells);
+    for &n in taylor_ladder {
+        out.push((Problem::TaylorBar, "MUSCL minmod (baseline)", taylor(n)));
+    }
+    for &n in taylor_ladder {
+        let k = Knobs {
+            reconstruction: Reconstruction::FirstOrder,
+            ..taylor(n)
+        };
+        out.push((Problem::TaylorBar, "1st order", k));
+    }
+    for threads in [1, 2] {
+        let k = Knobs {
+            threads,
+            ..taylor(threads_at)
+        };
+        out.push((Problem::TaylorBar, "threads", k));
     }
     for threads in [1, 2] {
         let k = Knobs {
@@ -891,14 +1015,17 @@ fn main() -> Res<()> {
             result,
         });
     }
+    compare_threads(&mut points);
     let total = start.elapsed().as_secs_f64();
     let context = format!(
         "{} mode, {} repeats, {} thread(s) available; load average {load_before} before, {} after; \
-         the whole study took {total:.0} s; Wilkins reference {ref_cells} cells",
+         the whole study took {total:.0} s; Wilkins reference {ref_cells} cells; Taylor bar \
+         reference L1 = {:.3} mm (700x300)",
         if o.quick { "quick" } else { "full" },
         o.repeats,
         std::thread::available_parallelism().map_or(0, |n| n.get()),
-        load()
+        load(),
+        TAYLOR_L1_REFERENCE * 1e3
     );
     std::fs::write(o.out.join("results.csv"), csv(&points))?;
     let tables = tables(&points, &context);
@@ -974,10 +1101,12 @@ fn tables(points: &[Point], context: &str) -> String {
         Problem::Toro1,
         Problem::WaterAir,
         Problem::Wilkins,
+        Problem::TaylorBar,
         Problem::Explosion,
     ] {
         let extra = match problem {
             Problem::Wilkins => " plateau sigma11 | plateau u | HEL |",
+            Problem::TaylorBar => " L1 (mm) | sigma_Y, X by mass (MPa) | identical to 1 thread |",
             Problem::Explosion => " identical to 1 thread |",
             _ => "",
         };
@@ -1011,11 +1140,15 @@ fn tables(points: &[Point], context: &str) -> String {
                         fmt_opt(m.error)
                     )
                     .unwrap();
-                    for e in &m.extra {
+                    let last = m.extra.len().saturating_sub(1);
+                    for (i, e) in m.extra.iter().enumerate() {
+                        let two_d = matches!(problem, Problem::Explosion | Problem::TaylorBar);
                         match (problem, e) {
-                            (Problem::Explosion, Some(v)) => {
+                            (_, Some(v)) if two_d && i == last => {
                                 write!(s, " {} |", if *v > 0.5 { "yes" } else { "no" })
                             }
+                            (Problem::TaylorBar, Some(v)) if i == 0 => write!(s, " {v:.3} |"),
+                            (Problem::TaylorBar, Some(v)) => write!(s, " {v:.0} |"),
                             _ => write!(s, " {} |", fmt_opt(*e)),
                         }
                         .unwrap();
@@ -1043,7 +1176,12 @@ fn recommendations(points: &[Point]) -> String {
         "### Recommendations: the cheapest settings measured that reach each target\n\n\
          | problem | target | settings | cells | error | median wall (s) |\n|---|---|---|---|---|---|\n",
     );
-    for problem in [Problem::Toro1, Problem::WaterAir, Problem::Wilkins] {
+    for problem in [
+        Problem::Toro1,
+        Problem::WaterAir,
+        Problem::Wilkins,
+        Problem::TaylorBar,
+    ] {
         for target in TARGETS {
             let best = points
                 .iter()
@@ -1107,15 +1245,20 @@ fn update_doc(doc: &Path, tables: &str) -> Res<()> {
     Ok(())
 }
 
-/// Error against median wall time, log–log, one panel per 1D problem and one series per
-/// knob family (in the order of `families`).
+/// Error against median wall time, log–log, one panel per problem with an error and one
+/// series per knob family (in the order of `families`).
 fn plot(path: &Path, points: &[Point], families: &[&str]) -> Res<()> {
     plotters::style::register_font("sans-serif", FontStyle::Normal, FONT)
         .map_err(|_| "the bundled font could not be loaded")?;
-    let root = BitMapBackend::new(path, (1440, 540)).into_drawing_area();
+    let root = BitMapBackend::new(path, (1280, 960)).into_drawing_area();
     root.fill(&WHITE)?;
-    let problems = [Problem::Toro1, Problem::WaterAir, Problem::Wilkins];
-    for (area, problem) in root.split_evenly((1, 3)).iter().zip(problems) {
+    let problems = [
+        Problem::Toro1,
+        Problem::WaterAir,
+        Problem::Wilkins,
+        Problem::TaylorBar,
+    ];
+    for (area, problem) in root.split_evenly((2, 2)).iter().zip(problems) {
         let mut data: Vec<(usize, f64, f64)> = Vec::new();
         for p in points.iter().filter(|p| p.problem == problem) {
             let Ok(m) = &p.result else { continue };
@@ -1227,6 +1370,43 @@ mod tests {
             relative_l1([1.0, 3.0].into_iter(), [2.0, 2.0].into_iter()),
             0.5
         );
+    }
+
+    /// A point on 2 threads is identical to 1 thread only when its final states are those
+    /// of the same point on one thread bit for bit (`-0.0` differs from `0.0`); a point
+    /// without a one-thread twin, and the one-thread point itself, are not compared.
+    #[test]
+    fn threads_are_compared_bit_for_bit_with_the_one_thread_point() {
+        let point = |threads, cells, states: &[f64]| Point {
+            problem: Problem::TaylorBar,
+            families: vec!["threads"],
+            knobs: Knobs {
+                threads,
+                ..Knobs::baseline(Problem::TaylorBar, cells)
+            },
+            result: Ok(Measured {
+                walls: vec![1.0],
+                cell_steps: 1,
+                error: None,
+                extra: vec![Some(22.0), None],
+                states: states.to_vec(),
+            }),
+        };
+        let verdict = |p: &Point| *p.result.as_ref().unwrap().extra.last().unwrap();
+        let mut points = vec![
+            point(1, 70, &[1.0, 0.0]),
+            point(2, 70, &[1.0, 0.0]),
+            point(2, 140, &[1.0, 0.0]),
+        ];
+        compare_threads(&mut points);
+        assert_eq!(verdict(&points[0]), None);
+        assert_eq!(verdict(&points[1]), Some(1.0));
+        assert_eq!(verdict(&points[2]), None);
+        for other in [[1.0, -0.0], [1.0 + f64::EPSILON, 0.0]] {
+            let mut points = vec![point(1, 70, &[1.0, 0.0]), point(2, 70, &other)];
+            compare_threads(&mut points);
+            assert_eq!(verdict(&points[1]), Some(0.0), "{other:?}");
+        }
     }
 
     /// The closed forms reproduce the table of spec §9.3 (HEL -636.3 MPa, plateau

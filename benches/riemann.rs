@@ -51,7 +51,9 @@ fn solve<M: Model<f64>, R: RiemannSolver<f64, M>>(
             locals
                 .windows(2)
                 .map(|w| {
-                    let f = solver.solve(model, black_box(&w[0]), black_box(&w[1]));
+                    // The whole flux through `black_box`: summing only some components
+                    // would let the compiler drop the rest of an inlined solver's work.
+                    let f = black_box(solver.solve(model, black_box(&w[0]), black_box(&w[1])));
                     f.u + f.flux[0]
                 })
                 .sum::<f64>()

@@ -82,7 +82,7 @@ fn shear(c: &mut Criterion) {
     g.bench_function("energy_and_stress", |b| {
         b.iter(|| {
             gs.iter()
-                .map(|m| law.energy_and_stress(8900.0, black_box(m)).1[(0, 1)])
+                .map(|m| black_box(law.energy_and_stress(8900.0, black_box(m))).1[(0, 1)])
                 .sum::<f64>()
         })
     });
@@ -166,7 +166,7 @@ fn relaxation(c: &mut Criterion) {
             b.iter(|| {
                 set.iter()
                     .map(|(ph, p)| {
-                        equilibrate_two_stiffened_gases(black_box(ph), p)
+                        black_box(equilibrate_two_stiffened_gases(black_box(ph), p))
                             .map_or(0.0, |e| e.pressure)
                     })
                     .sum::<f64>()
@@ -175,7 +175,9 @@ fn relaxation(c: &mut Criterion) {
         g.bench_function("safeguarded Newton", |b| {
             b.iter(|| {
                 set.iter()
-                    .map(|(ph, p)| equilibrate(black_box(ph), p).map_or(0.0, |e| e.pressure))
+                    .map(|(ph, p)| {
+                        black_box(equilibrate(black_box(ph), p)).map_or(0.0, |e| e.pressure)
+                    })
                     .sum::<f64>()
             })
         });
@@ -269,7 +271,8 @@ fn plasticity(c: &mut Criterion) {
             blocks
                 .iter()
                 .map(|m| {
-                    Svd2::new(m[(0, 0)], m[(0, 1)], m[(1, 0)], m[(1, 1)])
+                    let m = black_box(m);
+                    black_box(Svd2::new(m[(0, 0)], m[(0, 1)], m[(1, 0)], m[(1, 1)]))
                         .values
                         .0
                 })
@@ -280,7 +283,7 @@ fn plasticity(c: &mut Criterion) {
         b.iter(|| {
             blocks
                 .iter()
-                .map(|m| black_box(*m).svd(true, true).singular_values[0])
+                .map(|m| black_box(black_box(*m).svd(true, true)).singular_values[0])
                 .sum::<f64>()
         })
     });

@@ -8,8 +8,9 @@
 //! ```
 //!
 //! Options: `--quick` (smaller ladders and a 3200-cell Wilkins reference), `--repeats N`
-//! (each point is the median wall time of `N` runs, default 3; a point whose first run
-//! takes more than 10 s is run once), `--out DIR` (default `runs/speed_accuracy`),
+//! (each point is the median wall time of `N` runs, default 3, taken in `N` passes over
+//! the whole plan so that the machine's drift over minutes spreads over every point; a
+//! point whose first run takes more than 10 s is run once), `--out DIR` (default `runs/speed_accuracy`),
 //! `--update-doc FILE` (replace the block between the `speed_accuracy:begin` and
 //! `speed_accuracy:end` markers of `FILE` with the generated tables).
 //!
@@ -29,7 +30,7 @@
 //! - The paper's Taylor bar (axisymmetric, full solid–fluid model, `examples/taylor_bar.rs`
 //!   with the paper's settings, on 2 threads): the relative error of the final length `L1`
 //!   (on the axis, when the rod is at rest) against the finest grid run, the paper's
-//!   700 x 300 ([`TAYLOR_L1_REFERENCE`]; that run takes about 34 minutes on the two cores,
+//!   700 x 300 ([`TAYLOR_L1_REFERENCE`]; that run takes about 33 minutes on the two cores,
 //!   so the study does not repeat it), at 70 x 30 to 280 x 120 cells (70 x 30 with
 //!   `--quick`), MUSCL and first order, and on 1 and 2 threads; with Taylor's yield
 //!   strength from `X` by mass for reference (the input is 490 MPa).
@@ -95,8 +96,9 @@ const T_PLATEAU: f64 = 0.5e-6;
 const T_PROFILE: f64 = 1e-6;
 /// Taylor bar: the final length `L1` at rest on the paper's 700 x 300 grid (m), the
 /// finest run: `cargo run --release --example taylor_bar -- --cells 700 --threads 2`
-/// (commit 6922c42, 2028 s; its summary line's `L1_mm`, `docs/validation.md`). Rerun it
-/// after a change to the numerics and put its value here.
+/// (commits 6922c42 and 125e3ba, 2028 s and 1965 s, the same value; its summary line's
+/// `L1_mm`, `docs/validation.md`). Rerun it after a change to the numerics and put its
+/// value here.
 const TAYLOR_L1_REFERENCE: f64 = 22.686e-3;
 /// Taylor bar: a run that is not at rest by this time (s) fails.
 const TAYLOR_END: f64 = 100e-6;
@@ -264,7 +266,8 @@ impl Knobs {
             });
         }
         if problem == Problem::TaylorBar {
-            write!(s, ", {}x{}", self.cells, (3 * self.cells + 3) / 7).unwrap();
+            let radial = taylor::Setup::paper(self.cells).radial_cells();
+            write!(s, ", {}x{radial}", self.cells).unwrap();
         }
         if matches!(problem, Problem::Explosion | Problem::TaylorBar) {
             write!(s, ", {} thread(s)", self.threads).unwrap();
@@ -543,7 +546,10 @@ fn run_taylor(k: &Knobs) -> Res<Outcome> {
     let mut sim = setup.simulation()?;
     let m0 = taylor::initial_column_mass(&sim);
     let start = Instant::now();
-    while taylor::solid_velocity(&sim).abs() >= taylor::REST {
+    loop {
+        if taylor::solid_velocity(&sim).abs() < taylor::REST {
+            break;
+        }
         if sim.time() >= TAYLOR_END {
             return Err(format!("not at rest by {:.0} us", TAYLOR_END * 1e6).into());
         }
@@ -746,32 +752,27 @@ struct Point {
     result: std::result::Result<Measured, String>,
 }
 
-/// Runs a point `repeats` times (once if the first run is long) and measures its error.
+/// One timed run of a point.
+fn run_once(problem: Problem, k: &Knobs, explosion_steps: usize) -> Res<Outcome> {
+    match (problem, k.precision) {
+        (Problem::Wilkins, Precision::F64) => run_wilkins::<f64>(k),
+        (Problem::Wilkins, Precision::F32) => run_wilkins::<f32>(k),
+        (Problem::Explosion, _) => run_explosion(k, explosion_steps),
+        (Problem::TaylorBar, _) => run_taylor(k),
+        (_, Precision::F64) => run_tube::<f64>(&tube(problem), k),
+        (_, Precision::F32) => run_tube::<f32>(&tube(problem), k),
+    }
+}
+
+/// Runs a point once and measures its error; [`repeat_short_points`] adds the repeats.
 fn measure(
     problem: Problem,
     k: &Knobs,
-    repeats: usize,
     reference: &[f64],
     explosion_steps: usize,
 ) -> Res<Measured> {
-    let once = || -> Res<Outcome> {
-        match (problem, k.precision) {
-            (Problem::Wilkins, Precision::F64) => run_wilkins::<f64>(k),
-            (Problem::Wilkins, Precision::F32) => run_wilkins::<f32>(k),
-            (Problem::Explosion, _) => run_explosion(k, explosion_steps),
-            (Problem::TaylorBar, _) => run_taylor(k),
-            (_, Precision::F64) => run_tube::<f64>(&tube(problem), k),
-            (_, Precision::F32) => run_tube::<f32>(&tube(problem), k),
-        }
-    };
-    let first = once()?;
-    let mut walls = vec![first.wall];
-    if first.wall <= LONG_RUN {
-        for _ in 1..repeats {
-            walls.push(once()?.wall);
-        }
-    }
-    walls.sort_by(f64::total_cmp);
+    let first = run_once(problem, k, explosion_steps)?;
+    let walls = vec![first.wall];
     let (error, extra) = match problem {
         Problem::Toro1 | Problem::WaterAir => (
             Some(tube_error(&tube(problem), &first.snapshots[0])?),
@@ -801,12 +802,40 @@ fn measure(
     })
 }
 
+/// Runs every measured point whose first run took at most [`LONG_RUN`] again, in
+/// `repeats - 1` passes over the whole plan, so that each median is taken over runs
+/// minutes apart: the machine's speed drifts by tens of per cent over minutes, and
+/// repeats run back to back would carry that drift into the comparison of one knob
+/// family, run at one time, with another run at another. A repeat that fails (the
+/// runs are deterministic, so it should not) fails its point.
+fn repeat_short_points(points: &mut [Point], repeats: usize, explosion_steps: usize) {
+    for pass in 1..repeats {
+        println!("repeats: pass {} of {}", pass + 1, repeats);
+        for p in points.iter_mut() {
+            let Ok(m) = &mut p.result else { continue };
+            if m.walls[0] > LONG_RUN {
+                continue;
+            }
+            match run_once(p.problem, &p.knobs, explosion_steps) {
+                Ok(run) => m.walls.push(run.wall),
+                Err(e) => p.result = Err(format!("repeat failed: {e}").replace('|', "/")),
+            }
+        }
+    }
+    for p in points.iter_mut() {
+        if let Ok(m) = &mut p.result {
+            m.walls.sort_by(f64::total_cmp);
+        }
+    }
+}
+
 /// Sets the last extra of every 2D point on more than one thread: whether its final
 /// states are bit for bit those of the same point on one thread (where the plan has it).
 fn compare_threads(points: &mut [Point]) {
     for i in 0..points.len() {
         let (problem, knobs) = (points[i].problem, points[i].knobs);
-        if knobs.threads < 2 {
+        let two_d = matches!(problem, Problem::Explosion | Problem::TaylorBar);
+        if !two_d || knobs.threads < 2 {
             continue;
         }
         let single = Knobs {
@@ -989,7 +1018,7 @@ fn main() -> Res<()> {
             p.families.push(family);
             continue;
         }
-        let result = measure(problem, &knobs, o.repeats, &reference, explosion_steps)
+        let result = measure(problem, &knobs, &reference, explosion_steps)
             .map_err(|e| e.to_string().replace('|', "/"));
         match &result {
             Ok(m) => println!(
@@ -1015,6 +1044,7 @@ fn main() -> Res<()> {
             result,
         });
     }
+    repeat_short_points(&mut points, o.repeats, explosion_steps);
     compare_threads(&mut points);
     let total = start.elapsed().as_secs_f64();
     let context = format!(
@@ -1374,7 +1404,8 @@ mod tests {
 
     /// A point on 2 threads is identical to 1 thread only when its final states are those
     /// of the same point on one thread bit for bit (`-0.0` differs from `0.0`); a point
-    /// without a one-thread twin, and the one-thread point itself, are not compared.
+    /// without a one-thread twin, the one-thread point itself and 1D points are not
+    /// compared.
     #[test]
     fn threads_are_compared_bit_for_bit_with_the_one_thread_point() {
         let point = |threads, cells, states: &[f64]| Point {
@@ -1407,6 +1438,13 @@ mod tests {
             compare_threads(&mut points);
             assert_eq!(verdict(&points[1]), Some(0.0), "{other:?}");
         }
+        // A 1D problem's last extra (Wilkins' HEL) is not a thread verdict.
+        let mut points = vec![point(1, 70, &[1.0]), point(2, 70, &[1.0])];
+        for p in &mut points {
+            p.problem = Problem::Wilkins;
+        }
+        compare_threads(&mut points);
+        assert_eq!(verdict(&points[1]), None);
     }
 
     /// The closed forms reproduce the table of spec §9.3 (HEL -636.3 MPa, plateau

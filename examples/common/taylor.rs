@@ -71,6 +71,11 @@ impl Setup {
         }
     }
 
+    /// The radial cells, `round(3 cells / 7)`.
+    pub fn radial_cells(&self) -> usize {
+        (3 * self.cells + 3) / 7
+    }
+
     /// The simulation at `t = 0`: the rod on `x` in `[0, ROD_L]`, `r < ROD_R` moving at
     /// `-SPEED` toward the wall at `x = 0`, in air; HLLC, CFL 0.8, alternating splitting;
     /// the axis a slip wall, the far sides transmissive. Cells cut by the rod's surface
@@ -79,7 +84,7 @@ impl Setup {
         let cu: Solid = presets::copper(presets::COPPER_YIELD_TAYLOR_BAR)?;
         let air: Fluid = presets::air();
         let model = SolidFluid::new(cu, air).with_sliding(0.5, self.ghost_fluid)?;
-        let (nx, ny) = (self.cells, (3 * self.cells + 3) / 7);
+        let (nx, ny) = (self.cells, self.radial_cells());
         let grid = Grid2::new(Grid::new(0.0, LENGTH, nx)?, Grid::new(0.0, RADIUS, ny)?);
         let h = [grid.x.dx(), grid.y.dx()];
         let rod = Shape::rectangle([0.0, ROD_L], [0.0, ROD_R])?;
@@ -149,8 +154,8 @@ pub fn initial_column_mass(sim: &Sim) -> f64 {
     column_masses(sim)[sim.grid().x.cells() * 16 / 35]
 }
 
-/// Where `f` falls through `level` last along `values` at the positions `centre(i)`
-/// (linear interpolation), or `None` if it never reaches it.
+/// Where `values` (at the positions `centre(i)`) fall through `level` for the last time
+/// (linear interpolation), or `None` if they never reach it.
 fn last_crossing(values: &[f64], level: f64, centre: impl Fn(usize) -> f64) -> Option<f64> {
     let i = values.iter().rposition(|&v| v >= level)?;
     if i + 1 == values.len() {

@@ -842,20 +842,27 @@ fn compare_threads(points: &mut [Point]) {
             threads: 1,
             ..knobs
         };
-        let states = points
+        let twin = points
             .iter()
             .find(|q| q.problem == problem && q.knobs == single)
-            .and_then(|q| q.result.as_ref().ok())
-            .map(|m| m.states.clone());
-        if let (Some(states), Ok(m)) = (states, points[i].result.as_mut()) {
-            let same = states.len() == m.states.len()
-                && states
-                    .iter()
-                    .zip(&m.states)
-                    .all(|(a, b)| a.to_bits() == b.to_bits());
-            if let Some(last) = m.extra.last_mut() {
-                *last = Some(if same { 1.0 } else { 0.0 });
+            .and_then(|q| q.result.as_ref().ok());
+        let same = match (twin, &points[i].result) {
+            (Some(a), Ok(b)) => {
+                a.states.len() == b.states.len()
+                    && a.states
+                        .iter()
+                        .zip(&b.states)
+                        .all(|(x, y)| x.to_bits() == y.to_bits())
             }
+            _ => continue,
+        };
+        if let Some(last) = points[i]
+            .result
+            .as_mut()
+            .ok()
+            .and_then(|m| m.extra.last_mut())
+        {
+            *last = Some(if same { 1.0 } else { 0.0 });
         }
     }
 }

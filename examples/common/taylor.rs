@@ -40,7 +40,7 @@ pub type Relax = ImpactRelaxations<f64>;
 pub type Sim = PlaneSimulation<f64, SolidFluid, Hllc, Relax>;
 
 /// The settings a run of the scene may change.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy)]
 pub struct Setup {
     /// Axial cells; the radial ones are `round(3 cells / 7)`, so the cells are square.
     pub cells: usize,

@@ -80,18 +80,10 @@ pub trait Real:
     /// Zero, negative, subnormal and non-finite inputs take `1/cbrt`.
     #[inline]
     fn inverse_cube_root(self) -> Self {
-        let x = self.to_f64_lossy();
-        if !(x.is_normal() && x > 0.0) {
+        if !is_positive_normal(self) {
             return self.cbrt().recip();
         }
-        let guess = f64::from_bits(0x553e_f000_0000_0000 - x.to_bits() / 3);
-        let (one, third, two_ninths) = (Self::one(), Self::lit(1.0 / 3.0), Self::lit(2.0 / 9.0));
-        let mut r = Self::lit(guess);
-        for _ in 0..3 {
-            let e = one - self * r * r * r;
-            r += r * (e * (third + e * two_ninths));
-        }
-        r
+        inverse_cube_root_of_normal(self)
     }
 
     /// This value as an `f64`, for error reports.
@@ -115,6 +107,29 @@ impl<T> Real for T where
         + Sync
         + 'static
 {
+}
+
+/// [`Real::inverse_cube_root`] of a positive normal `x`: the bit-level guess and the three
+/// steps, without a branch. Any other input gives a meaningless number (never a panic);
+/// [`is_positive_normal`] tells which.
+#[inline(always)]
+pub(crate) fn inverse_cube_root_of_normal<T: Real>(x: T) -> T {
+    let bits = x.to_f64_lossy().to_bits();
+    let guess = f64::from_bits(0x553e_f000_0000_0000_u64.wrapping_sub(bits / 3));
+    let (one, third, two_ninths) = (T::one(), T::lit(1.0 / 3.0), T::lit(2.0 / 9.0));
+    let mut r = T::lit(guess);
+    for _ in 0..3 {
+        let e = one - x * r * r * r;
+        r += r * (e * (third + e * two_ninths));
+    }
+    r
+}
+
+/// Whether `x` is positive and normal: the inputs of [`inverse_cube_root_of_normal`].
+#[inline(always)]
+pub(crate) fn is_positive_normal<T: Real>(x: T) -> bool {
+    let x = x.to_f64_lossy();
+    x.is_normal() && x > 0.0
 }
 
 /// Whether every one of `values` is finite, by one floating-point comparison: `x * 0` is

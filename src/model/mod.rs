@@ -184,6 +184,57 @@ pub trait Model<T: Real>: Clone + Debug + Send + Sync + 'static {
     fn local_of_state(&self, state: &Self::State) -> Result<Self::Local, StateError> {
         self.prim(state).and_then(|w| self.local(&w))
     }
+    /// [`Model::local`] of `prims[i]` for each `i` of `at`: where it succeeds, the local
+    /// state goes to `out[i]` and `ok[i]` is set; where it fails, `ok[i]` is cleared and
+    /// `out[i]` left alone ([`Model::local`] gives the error).
+    ///
+    /// The batched conversions give the bits of one call per cell. The defaults make
+    /// those calls; a model overrides them where several cells can share vector
+    /// instructions ([`SolidFluid`] does, four at a time), and the schemes call them
+    /// where they convert many cells at once (the MUSCL–Hancock step of a line).
+    #[inline(always)]
+    fn local_at(
+        &self,
+        prims: &[Self::Prim],
+        at: &[usize],
+        out: &mut [Self::Local],
+        ok: &mut [bool],
+    ) {
+        for &i in at {
+            ok[i] = write_ok(self.local(&prims[i]), &mut out[i]);
+        }
+    }
+
+    /// [`Model::local_of_state`] of `states[i]` for each `i` of `at`, into `out[i]` and
+    /// `ok[i]` as [`Model::local_at`].
+    #[inline(always)]
+    fn local_of_state_at(
+        &self,
+        states: &[Self::State],
+        at: &[usize],
+        out: &mut [Self::Local],
+        ok: &mut [bool],
+    ) {
+        for &i in at {
+            ok[i] = write_ok(self.local_of_state(&states[i]), &mut out[i]);
+        }
+    }
+
+    /// [`Model::nonconservative_of_state`] of `states[i]` for each `i` of `at`, into
+    /// `out[i]` and `ok[i]` as [`Model::local_at`].
+    #[inline(always)]
+    fn nonconservative_of_state_at(
+        &self,
+        states: &[Self::State],
+        at: &[usize],
+        out: &mut [(Self::State, Self::State)],
+        ok: &mut [bool],
+    ) {
+        for &i in at {
+            ok[i] = write_ok(self.nonconservative_of_state(&states[i]), &mut out[i]);
+        }
+    }
+
     /// The stored state of a local state.
     fn state(&self, local: &Self::Local) -> Self::State;
     /// The primitive variables of a local state.
@@ -273,6 +324,18 @@ pub trait Model<T: Real>: Clone + Debug + Send + Sync + 'static {
     /// the hoop work `alpha_k sigma_thth,k u` of the phase energies; nothing for the
     /// volume fraction and the in-plane cobasis.
     fn axisymmetric_source(&self, local: &Self::Local, flux: &Self::State) -> Self::State;
+}
+
+/// `result` into `out` if it is a value; whether it was.
+#[inline(always)]
+pub(crate) fn write_ok<V, E>(result: std::result::Result<V, E>, out: &mut V) -> bool {
+    match result {
+        Ok(v) => {
+            *out = v;
+            true
+        }
+        Err(_) => false,
+    }
 }
 
 /// Exchanges components `a` and `b` of a state, for [`Model::swap_axes`].

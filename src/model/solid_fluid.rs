@@ -1,5 +1,7 @@
 //! The paper's one-dimensional solid–fluid system (31).
 
+mod batch;
+
 use super::phase::{
     check_finite, check_fraction, check_positive, fluid_jump, phase_pressure, star_energy,
     two_phase_axisymmetric_source, two_phase_momenta, two_phase_with_tangential_velocity,
@@ -122,6 +124,7 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> SolidFluid<T, E, S> {
     /// `S_11`, `S_12`: `H = -alpha_s` (volume fraction), `-B(beta)` and `-C3` (the `B`,
     /// `C` components), `-alpha_s sigma_11,s` and `alpha_g p_g` (phase energies);
     /// `K = B(beta)` (the `A` components), `-alpha_s sigma_12,s` (solid energy).
+    #[inline(always)]
     fn coefficients(w: &SVector<T, 12>, s11: T, s12: T) -> (SVector<T, 13>, SVector<T, 13>) {
         let (a_s, ps, pg) = (w[0], w[5], w[6]);
         let (b1, b2, c3) = (w[9], w[10], w[11]);
@@ -151,6 +154,19 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> SolidFluid<T, E, S> {
     // built where the caller uses them instead of being returned through memory.
     #[inline(always)]
     pub(crate) fn unpressured_prim(s: &SVector<T, 13>) -> Result<SVector<T, 12>, StateError> {
+        let (w, admissible) = Self::unpressured_test(s);
+        if !admissible {
+            let (u, v, det) = (w[3], w[4], Self::cobasis_determinant(&w));
+            Self::unpressured_error(w[0], s[0], s[1], u, v, det)?;
+        }
+        Ok(w)
+    }
+
+    /// The arithmetic of `unpressured_prim` without branches: the primitive variables
+    /// (pressures 0) and whether they pass its one-pass test. The batched conversions
+    /// ([`batch`]) run it for many cells in one loop.
+    #[inline(always)]
+    fn unpressured_test(s: &SVector<T, 13>) -> (SVector<T, 12>, bool) {
         let a_s = s[5];
         let (rs, rg) = (s[0] / a_s, s[1] / (T::one() - a_s));
         let rho = s[0] + s[1];
@@ -159,16 +175,13 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> SolidFluid<T, E, S> {
         let z = T::zero();
         let w = SVector::from([a_s, rs, rg, u, v, z, z, s[6], s[8], s[7], s[9], s[10]]);
         let det = Self::cobasis_determinant(&w);
-        let admissible = a_s > z
-            && a_s < T::one()
-            && s[0] > z
-            && s[1] > z
-            && det > z
-            && all_finite([s[0], s[1], u, v, det]);
-        if !admissible {
-            Self::unpressured_error(a_s, s[0], s[1], u, v, det)?;
-        }
-        Ok(w)
+        let admissible = (a_s > z)
+            & (a_s < T::one())
+            & (s[0] > z)
+            & (s[1] > z)
+            & (det > z)
+            & all_finite([s[0], s[1], u, v, det]);
+        (w, admissible)
     }
 
     /// The named checks of `unpressured_prim`, in their order, for a state that failed
@@ -188,6 +201,34 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> SolidFluid<T, E, S> {
     /// The primitive variables of a stored state with the solid's deviator and the
     /// phases' full specific energies `(e_s, e_g)`, from one evaluation of the shear
     /// energy (the errors of [`Model::prim`]).
+    /// The arithmetic of `prim_with_shear` without branches, for the batched
+    /// conversions: the result, whether it passes the tests of `unpressured_prim` and
+    /// `set_pressures`, and whether the shear energy's arithmetic had its exact path
+    /// ([`ShearEnergy::plane_energy_and_stress_branchless`]).
+    #[inline(always)]
+    fn prim_with_shear_test(&self, s: &SVector<T, 13>) -> (PrimWithShear<T>, bool, bool) {
+        let (mut w, unpressured) = Self::unpressured_test(s);
+        let (ee, dev, exact) = self
+            .solid
+            .shear()
+            .plane_energy_and_stress_branchless(w[1], &Self::finger(&w));
+        let (energies, pressured) = self.pressures_test(&mut w, s, ee);
+        ((w, dev, energies), unpressured & pressured, exact)
+    }
+
+    /// The arithmetic of [`Model::local`] without branches, for the batched
+    /// conversions: the local state, whether `w` passes the test of `check_local`, and
+    /// whether the shear energy's arithmetic had its exact path.
+    #[inline(always)]
+    fn local_test_and_state(&self, w: &SVector<T, 12>) -> (SolidFluidLocal<T>, bool, bool) {
+        let admissible = self.local_test(w);
+        let (ee, dev, exact) = self
+            .solid
+            .shear()
+            .plane_energy_and_stress_branchless(w[1], &Self::finger(w));
+        (self.assemble(w, ee, &dev), admissible, exact)
+    }
+
     #[inline(always)]
     fn prim_with_shear(&self, s: &SVector<T, 13>) -> Result<PrimWithShear<T>, StateError> {
         let mut w = Self::unpressured_prim(s)?;
@@ -208,22 +249,30 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> SolidFluid<T, E, S> {
         s: &SVector<T, 13>,
         ee: T,
     ) -> Result<[T; 2], StateError> {
+        // One test first, as in `unpressured_prim`; the named checks find the culprit.
+        let ([es, eg], admissible) = self.pressures_test(w, s, ee);
+        if !admissible {
+            self.pressure_error([w[1], w[2]], [es - ee, eg])?;
+        }
+        Ok([es, eg])
+    }
+
+    /// The arithmetic of `set_pressures` without branches: writes the pressures and
+    /// returns the phase energies and whether the pressures pass its one-pass test.
+    #[inline(always)]
+    fn pressures_test(&self, w: &mut SVector<T, 12>, s: &SVector<T, 13>, ee: T) -> ([T; 2], bool) {
         let (es, eg) = (s[11] / s[0], s[12] / s[1]);
         let (eos_s, eos_g) = (self.solid.eos(), self.fluid.eos());
         let (rs, rg, es_hydro) = (w[1], w[2], es - ee);
         let (ps, pg) = (eos_s.pressure(rs, es_hydro), eos_g.pressure(rg, eg));
-        // One test first, as in `unpressured_prim`; the named checks find the culprit.
-        let admissible = rs > T::zero()
-            && rg > T::zero()
-            && ps > eos_s.pressure_floor(rs)
-            && pg > eos_g.pressure_floor(rg)
-            && all_finite([rs, rg, es_hydro, eg, ps, pg]);
-        if !admissible {
-            self.pressure_error([rs, rg], [es_hydro, eg])?;
-        }
+        let admissible = (rs > T::zero())
+            & (rg > T::zero())
+            & (ps > eos_s.pressure_floor(rs))
+            & (pg > eos_g.pressure_floor(rg))
+            & all_finite([rs, rg, es_hydro, eg, ps, pg]);
         w[5] = ps;
         w[6] = pg;
-        Ok([es, eg])
+        ([es, eg], admissible)
     }
 
     /// The named checks of `set_pressures` (cold, as `unpressured_error`).
@@ -239,24 +288,29 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> SolidFluid<T, E, S> {
     /// first, as in `unpressured_prim`, and the named checks only where it fails.
     #[inline(always)]
     fn check_local(&self, w: &SVector<T, 12>) -> Result<(), StateError> {
+        if self.local_test(w) {
+            return Ok(());
+        }
+        self.local_error(w)
+    }
+
+    /// The one-pass test of `check_local`, without branches.
+    #[inline(always)]
+    fn local_test(&self, w: &SVector<T, 12>) -> bool {
         let (eos_s, eos_g) = (self.solid.eos(), self.fluid.eos());
         let (a_s, rs, rg, ps, pg) = (w[0], w[1], w[2], w[5], w[6]);
         let det = Self::cobasis_determinant(w);
         let z = T::zero();
-        let admissible = a_s > z
-            && a_s < T::one()
-            && rs > z
-            && rg > z
-            && det > z
-            && ps > eos_s.pressure_floor(rs)
-            && pg > eos_g.pressure_floor(rg)
-            && all_finite([
+        (a_s > z)
+            & (a_s < T::one())
+            & (rs > z)
+            & (rg > z)
+            & (det > z)
+            & (ps > eos_s.pressure_floor(rs))
+            & (pg > eos_g.pressure_floor(rg))
+            & all_finite([
                 rs, rg, w[3], w[4], ps, pg, w[7], w[8], w[9], w[10], w[11], det,
-            ]);
-        if admissible {
-            return Ok(());
-        }
-        self.local_error(w)
+            ])
     }
 
     /// The named checks of `check_local`, in their order (cold, as `unpressured_error`).
@@ -297,6 +351,7 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> SolidFluid<T, E, S> {
 
     /// The local state of checked primitive variables `w` (admissible pressures
     /// included), given the solid's specific shear energy `ee` and deviator `dev` at them.
+    #[inline(always)]
     fn assemble(&self, w: &SVector<T, 12>, ee: T, dev: &PlaneDeviator<T>) -> SolidFluidLocal<T> {
         let (a_s, rs, rg, u, v, ps, pg) = (w[0], w[1], w[2], w[3], w[4], w[5], w[6]);
         let (eos_s, eos_g) = (self.solid.eos(), self.fluid.eos());
@@ -327,6 +382,7 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> SolidFluid<T, E, S> {
     /// the stored state `state` they stand for (its total energy that of the phases),
     /// the phases' full specific energies and the mixture specific total energy: adds
     /// the sound speed and the mixture stresses.
+    #[inline(always)]
     fn finish(
         &self,
         w: &SVector<T, 12>,
@@ -336,14 +392,7 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> SolidFluid<T, E, S> {
         energy: T,
     ) -> SolidFluidLocal<T> {
         let (a_s, rs, rg, ps, pg) = (w[0], w[1], w[2], w[5], w[6]);
-        let a_g = T::one() - a_s;
-        // c^2 = Y_s (c_s^2 + 4/3 mu/rho_s) + Y_g c_g^2
-        //     = (alpha_s (K_s + 4/3 mu) + alpha_g K_g)/rho: one division, not four.
-        let mu = self.solid.shear().shear_modulus();
-        let k_s = self.solid.eos().bulk_modulus(rs, ps) + T::lit(4.0 / 3.0) * mu;
-        let k_g = self.fluid.eos().bulk_modulus(rg, pg);
-        let rho = state[0] + state[1];
-        let sound_speed = ((a_s * k_s + a_g * k_g) / rho).sqrt();
+        let sound_speed = self.mixture_sound_speed(a_s, [rs, rg], [ps, pg], state[0] + state[1]);
         let (s11, s12) = (dev.s11, dev.s12);
         SolidFluidLocal {
             prim: *w,
@@ -355,6 +404,39 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> SolidFluid<T, E, S> {
             s12,
             s33: dev.s33,
         }
+    }
+}
+
+impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> SolidFluid<T, E, S> {
+    /// The mixture's longitudinal sound speed (spec §2.7) at volume fraction `a_s`,
+    /// phase densities and pressures, and mixture density `rho`:
+    /// `c^2 = Y_s (c_s^2 + 4/3 mu/rho_s) + Y_g c_g^2
+    ///      = (alpha_s (K_s + 4/3 mu) + alpha_g K_g)/rho`, one division, not four.
+    #[inline(always)]
+    fn mixture_sound_speed(&self, a_s: T, [rs, rg]: [T; 2], [ps, pg]: [T; 2], rho: T) -> T {
+        let a_g = T::one() - a_s;
+        let mu = self.solid.shear().shear_modulus();
+        let k_s = self.solid.eos().bulk_modulus(rs, ps) + T::lit(4.0 / 3.0) * mu;
+        let k_g = self.fluid.eos().bulk_modulus(rg, pg);
+        ((a_s * k_s + a_g * k_g) / rho).sqrt()
+    }
+}
+
+impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> SolidFluid<T, E, S> {
+    /// The local state of stored state `s` from its `prim_with_shear`: the total energy
+    /// is that of the phases, the other stored components those of `s`.
+    #[inline(always)]
+    fn local_of_prim_with_shear(
+        &self,
+        s: &SVector<T, 13>,
+        (w, dev, energies): &PrimWithShear<T>,
+    ) -> SolidFluidLocal<T> {
+        let rho = s[0] + s[1];
+        let (u, v) = (w[3], w[4]);
+        let energy = (s[11] + s[12]) / rho + T::lit(0.5) * (u * u + v * v);
+        let mut state = *s;
+        state[4] = rho * energy;
+        self.finish(w, dev, state, *energies, energy)
     }
 }
 
@@ -464,16 +546,44 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> Model<T> for SolidFluid<T, E, S
     /// [`Model::local`].
     #[inline(always)]
     fn local_of_state(&self, s: &Self::State) -> Result<Self::Local, StateError> {
-        let (w, dev, [es, eg]) = self.prim_with_shear(s)?;
         // What `local` checks besides is implied here: positive finite phase densities
         // and admissible pressures by `set_pressures`, finite cobasis entries by the
         // finite `det E`.
-        let rho = s[0] + s[1];
-        let (u, v) = (w[3], w[4]);
-        let energy = (s[11] + s[12]) / rho + T::lit(0.5) * (u * u + v * v);
-        let mut state = *s;
-        state[4] = rho * energy;
-        Ok(self.finish(&w, &dev, state, [es, eg], energy))
+        self.prim_with_shear(s)
+            .map(|p| self.local_of_prim_with_shear(s, &p))
+    }
+
+    #[inline(always)]
+    fn local_at(
+        &self,
+        prims: &[Self::Prim],
+        at: &[usize],
+        out: &mut [Self::Local],
+        ok: &mut [bool],
+    ) {
+        self.local_batch(prims, at, out, ok);
+    }
+
+    #[inline(always)]
+    fn local_of_state_at(
+        &self,
+        states: &[Self::State],
+        at: &[usize],
+        out: &mut [Self::Local],
+        ok: &mut [bool],
+    ) {
+        self.local_of_state_batch(states, at, out, ok);
+    }
+
+    #[inline(always)]
+    fn nonconservative_of_state_at(
+        &self,
+        states: &[Self::State],
+        at: &[usize],
+        out: &mut [(Self::State, Self::State)],
+        ok: &mut [bool],
+    ) {
+        self.nonconservative_of_state_batch(states, at, out, ok);
     }
 
     #[inline]

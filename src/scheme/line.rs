@@ -3,8 +3,8 @@
 //! ([`super::PlaneSimulation`]).
 
 use super::isa::widest;
-use super::memo::{MemoSlices, recall};
-use super::{Boundary, Limiter, Reconstruction};
+use super::memo::{MemoSlices, recall, recall_batch};
+use super::{Boundary, Reconstruction};
 use crate::model::{GhostFluid, Model, Vector};
 use crate::relax::Relaxation;
 use crate::riemann::{FaceFlux, RiemannSolver};
@@ -49,8 +49,54 @@ pub(crate) struct LineSweep<T: Real, M: Model<T>> {
     /// Whether each extended cell counts as solid (filled only with sliding).
     solid: Vec<bool>,
     faces: Vec<FaceFluxes<T, M::State>>,
+    hancock: HancockBuffers<T, M>,
     /// The line after the sweep and the relaxations.
     pub next: Vec<M::State>,
+}
+
+/// The work buffers of the MUSCL–Hancock stages, indexed like the extended line (the
+/// entries of the cells in `at` are the ones in use).
+#[derive(Debug, Clone)]
+struct HancockBuffers<T: Real, M: Model<T>> {
+    /// The cells still on the second-order path.
+    at: Vec<usize>,
+    /// `W - δW/2` and `W + δW/2`.
+    face_prims: [Vec<M::Prim>; 2],
+    /// Their local states.
+    face_locals: [Vec<M::Local>; 2],
+    /// The predicted states `V^{-,n+1/2}`, `V^{+,n+1/2}`.
+    predicted: [Vec<M::State>; 2],
+    /// Their mean.
+    mean: Vec<M::State>,
+    /// Which conversions succeeded.
+    ok: [Vec<bool>; 2],
+}
+
+impl<T: Real, M: Model<T>> Default for HancockBuffers<T, M> {
+    fn default() -> Self {
+        HancockBuffers {
+            at: Vec::new(),
+            face_prims: [Vec::new(), Vec::new()],
+            face_locals: [Vec::new(), Vec::new()],
+            predicted: [Vec::new(), Vec::new()],
+            mean: Vec::new(),
+            ok: [Vec::new(), Vec::new()],
+        }
+    }
+}
+
+impl<T: Real, M: Model<T>> HancockBuffers<T, M> {
+    /// Makes every buffer at least `len` long (new entries are placeholders).
+    fn grow(&mut self, len: usize, local: &M::Local, model: &M) {
+        let (w, s) = (model.prim_of(local), model.state(local));
+        for k in 0..2 {
+            self.face_prims[k].resize(len, w);
+            self.face_locals[k].resize(len, *local);
+            self.predicted[k].resize(len, s);
+            self.ok[k].resize(len, false);
+        }
+        self.mean.resize(len, s);
+    }
 }
 
 impl<T: Real, M: Model<T>> Default for LineSweep<T, M> {
@@ -63,6 +109,7 @@ impl<T: Real, M: Model<T>> Default for LineSweep<T, M> {
             coeffs: Vec::new(),
             solid: Vec::new(),
             faces: Vec::new(),
+            hancock: HancockBuffers::default(),
             next: Vec::new(),
         }
     }
@@ -160,6 +207,20 @@ impl<T: Real, M: Model<T>> LineSweep<T, M> {
     /// Non-conservative coefficients of every extended cell, and the MUSCL–Hancock face
     /// states `minus`/`plus` of the cells where they apply (flagged in `reconstructed`;
     /// the others keep their first-order state); `half_step` is `dt / (2 dx)`.
+    ///
+    /// The step of spec §7.3, in stages over the line so that each conversion runs for
+    /// all the cells that need it at once ([`Model::local_at`] and its siblings, which a
+    /// model may compute several cells at a time):
+    /// 1. the limited slopes `δW`; a cell with all slopes zero keeps its first-order
+    ///    values (its face states are the centre's and the predictor's correction is
+    ///    exactly zero), and so does a cell next to a material interface under sliding;
+    /// 2. the local states of `W ± δW/2`;
+    /// 3. the predicted states `V^{±,n+1/2}`;
+    /// 4. their local states, the face states;
+    /// 5. `H`, `K` at the mean of the two predicted states.
+    ///
+    /// A cell whose face or predicted state is invalid stays first order (spec §7.3,
+    /// item 5); one whose mean state is invalid keeps its centre's coefficients.
     #[inline(always)]
     fn reconstruct(&mut self, model: &M, reconstruction: Reconstruction, half_step: T) {
         let LineSweep {
@@ -169,6 +230,7 @@ impl<T: Real, M: Model<T>> LineSweep<T, M> {
             reconstructed,
             coeffs,
             solid,
+            hancock: h,
             ..
         } = self;
         let extended = locals.len();
@@ -182,6 +244,7 @@ impl<T: Real, M: Model<T>> LineSweep<T, M> {
         if minus.len() < extended {
             minus.resize(extended, locals[0]);
             plus.resize(extended, locals[0]);
+            h.grow(extended, &locals[0], model);
         }
         // With sliding, cells next to a material interface stay first order: a slope
         // across the interface would carry the other material's tangential velocity into
@@ -189,17 +252,52 @@ impl<T: Real, M: Model<T>> LineSweep<T, M> {
         let at_interface = |e: usize| {
             model.sliding().is_some() && (solid[e - 1] != solid[e] || solid[e + 1] != solid[e])
         };
+        let half = T::lit(0.5);
+        let at = &mut h.at;
+        at.clear();
         for e in 1..extended - 1 {
-            if !at_interface(e) {
-                reconstructed[e] = hancock(
-                    model,
-                    limiter,
-                    half_step,
-                    [&locals[e - 1], &locals[e], &locals[e + 1]],
-                    (&mut minus[e], &mut plus[e], &mut coeffs[e]),
-                );
+            if at_interface(e) {
+                continue;
+            }
+            let w = model.prim_of(&locals[e]);
+            let (wl, wr) = (model.prim_of(&locals[e - 1]), model.prim_of(&locals[e + 1]));
+            let mut delta = M::Prim::zeros();
+            let mut flat = true;
+            for k in 0..M::Prim::LEN {
+                delta[k] = limiter.slope(w[k] - wl[k], wr[k] - w[k]) * half;
+                flat &= delta[k] == T::zero();
+            }
+            if !flat {
+                h.face_prims[0][e] = w - delta;
+                h.face_prims[1][e] = w + delta;
+                at.push(e);
             }
         }
+        let [ok_m, ok_p] = &mut h.ok;
+        let [lm, lp] = &mut h.face_locals;
+        model.local_at(&h.face_prims[0], at, lm, ok_m);
+        model.local_at(&h.face_prims[1], at, lp, ok_p);
+        at.retain(|&e| ok_m[e] && ok_p[e]);
+        let [vm, vp] = &mut h.predicted;
+        for &e in at.iter() {
+            let (hh, kk) = coeffs[e];
+            let (mm, mp) = (model.mechanics(&lm[e]), model.mechanics(&lp[e]));
+            let corr =
+                (model.flux(&lm[e]) - model.flux(&lp[e]) + hh * (mm.u - mp.u) + kk * (mm.v - mp.v))
+                    * half_step;
+            vm[e] = model.state(&lm[e]) + corr;
+            vp[e] = model.state(&lp[e]) + corr;
+        }
+        // Straight into the face-state buffers: their contents do not matter where the
+        // cell is not flagged.
+        model.local_of_state_at(vm, at, minus, ok_m);
+        model.local_of_state_at(vp, at, plus, ok_p);
+        at.retain(|&e| ok_m[e] && ok_p[e]);
+        for &e in at.iter() {
+            h.mean[e] = (vm[e] + vp[e]) * half;
+            reconstructed[e] = true;
+        }
+        model.nonconservative_of_state_at(&h.mean, at, coeffs, ok_m);
     }
 
     /// The state of extended cell `e` at its left (`minus`) or right face.
@@ -301,56 +399,6 @@ impl<T: Real, M: Model<T>> LineSweep<T, M> {
     }
 }
 
-/// The MUSCL–Hancock face states of the centre of `cells` (left, centre, right) and the
-/// non-conservative coefficients at the mean of its two predicted states (spec §7.3),
-/// written into `out`; returns whether it wrote the face states. It writes nothing, and
-/// the first-order values apply, where the slopes are zero or a reconstructed or
-/// predicted state is invalid (the coefficients then stay the centre's alone).
-#[inline(always)]
-fn hancock<T: Real, M: Model<T>>(
-    model: &M,
-    limiter: Limiter,
-    half_step: T,
-    [left, centre, right]: [&M::Local; 3],
-    (minus, plus, coeffs): (&mut M::Local, &mut M::Local, &mut Coefficients<M::State>),
-) -> bool {
-    let half = T::lit(0.5);
-    let w = model.prim_of(centre);
-    let (wl, wr) = (model.prim_of(left), model.prim_of(right));
-    let mut delta = M::Prim::zeros();
-    let mut flat = true;
-    for k in 0..M::Prim::LEN {
-        delta[k] = limiter.slope(w[k] - wl[k], wr[k] - w[k]) * half;
-        flat &= delta[k] == T::zero();
-    }
-    // Zero slopes: the face states are the centre's and the predictor's correction is
-    // exactly zero, so the first-order values are the Hancock ones (without the
-    // round-off of converting them back and forth).
-    if flat {
-        return false;
-    }
-    let (Ok(lm), Ok(lp)) = (model.local(&(w - delta)), model.local(&(w + delta))) else {
-        return false;
-    };
-    let (h, k) = *coeffs;
-    let (mm, mp) = (model.mechanics(&lm), model.mechanics(&lp));
-    let corr =
-        (model.flux(&lm) - model.flux(&lp) + h * (mm.u - mp.u) + k * (mm.v - mp.v)) * half_step;
-    let (vm, vp) = (model.state(&lm) + corr, model.state(&lp) + corr);
-    // Written straight into the face-state buffers (their contents do not matter when
-    // the cell is not flagged), which saves a copy of each local state.
-    for (v, out) in [(&vm, minus), (&vp, plus)] {
-        match model.local_of_state(v) {
-            Ok(l) => *out = l,
-            Err(_) => return false,
-        }
-    }
-    if let Ok(hk) = model.nonconservative_of_state(&((vm + vp) * half)) {
-        *coeffs = hk;
-    }
-    true
-}
-
 /// [`relax`] of `states`, through `memo` (the last inputs and results of these cells)
 /// when the operators are independent of `dt` ([`Relaxation::independent_of_dt`]).
 pub(crate) fn relax_remembering<T: Real, M: Model<T>, R, X: Relaxation<T, M>>(
@@ -393,14 +441,21 @@ pub(crate) fn validate<T: Real, M: Model<T>>(
     out.clear();
     match memo {
         Some((inputs, results)) => {
-            for (i, s) in states.iter().enumerate() {
-                let local = recall(s, (&mut inputs[i], &mut results[i]), |s| {
-                    model.local_of_state(s)
-                })
-                .map_err(|e| (i, e))?;
-                // Copied once, from the memo into `out` (`push(*local)` copies twice).
-                out.extend_from_slice(std::slice::from_ref(local));
+            // The cells that changed are converted together (`Model::local_of_state_at`).
+            let (mut at, mut ok) = (Vec::new(), Vec::new());
+            widest(
+                #[inline(always)]
+                || {
+                    let memo = (&mut inputs[..], &mut results[..]);
+                    recall_batch(states, memo, (&mut at, &mut ok), |s, at, r, ok| {
+                        model.local_of_state_at(s, at, r, ok)
+                    })
+                },
+            );
+            if let Some(i) = ok.iter().position(|&good| !good) {
+                return Err((i, first_error(model, &states[i])));
             }
+            out.extend_from_slice(&results[..states.len()]);
         }
         None => {
             for (i, s) in states.iter().enumerate() {
@@ -411,11 +466,21 @@ pub(crate) fn validate<T: Real, M: Model<T>>(
     Ok(())
 }
 
+/// The error of the conversion of `state`, which a batched conversion rejected.
+fn first_error<T: Real, M: Model<T>>(model: &M, state: &M::State) -> StateError {
+    model.local_of_state(state).err().unwrap_or_else(|| {
+        // The batched and the scalar conversions accept the same states (the tests of
+        // the models with batches); should they ever disagree, say so.
+        StateError::new("state", f64::NAN, "rejected by the batched conversion only")
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::model::SolidFluid;
     use crate::riemann::Hllc;
+    use crate::scheme::Limiter;
     use crate::{Fluid, Solid, presets};
     use nalgebra::SVector;
 

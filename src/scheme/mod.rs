@@ -23,7 +23,7 @@
 
 mod axisymmetric;
 mod driver;
-mod isa;
+pub(crate) mod isa;
 mod line;
 mod memo;
 mod plane;

@@ -7,8 +7,9 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use rayon::prelude::*;
 
 use super::axisymmetric::{self, Geometry};
+use super::isa::widest;
 use super::line::{GHOSTS, LineSweep, Numerics, relax, relax_remembering};
-use super::memo::{Memo, recall, unknown_state};
+use super::memo::{Memo, MemoSlices, recall_batch, unknown_state};
 use super::{
     Boundary, Grid, Reconstruction, Safety, TimeStepping, check_cfl, check_periodic_pair,
     check_stop, checked_step, with_safety,
@@ -1028,16 +1029,10 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
             None => Ok(()),
         };
         self.agree(axis, failure.map_err(Error::from))?;
-        let model = &self.model;
-        let (inputs, results) = memos
+        let memo = memos
             .converted
             .slices_mut(states.len(), unknown_state(), filler);
-        let items = states
-            .par_iter()
-            .zip(inputs.par_iter_mut().zip(results.par_iter_mut()));
-        let valid = write_all(items, &filler, out, |(s, last), o| {
-            recall(s, last, |s| model.local_of_state(s)).map(|l| *o = *l)
-        });
+        let valid = self.convert_remembering(states, len, memo, &filler, out, |_, _| false);
         let valid = valid
             .then_some(())
             .ok_or_else(|| self.first_error(states, axis, t_new));
@@ -1218,32 +1213,75 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
     ) -> Result<()> {
         let model = &self.model;
         let num = self.numerics();
-        let convert = |s: &M::State| model.local_of_state(s);
-        let (inputs, results) = memo.slices_mut(states.len(), unknown_state(), filler);
-        let repaired = states
-            .par_iter_mut()
-            .zip(inputs.par_iter_mut().zip(results.par_iter_mut()));
-        let valid = write_all(repaired, &filler, out, |(s, last), o| {
-            match recall(s, last, convert) {
-                Ok(l) => {
-                    *o = *l;
-                    Ok(())
-                }
-                Err(_) => {
-                    let mut fixed = *s;
-                    relax(&num, std::slice::from_mut(&mut fixed), T::zero())
-                        .map_err(|(_, e)| e)
-                        .and_then(|()| convert(&fixed))
-                        .map(|l| {
-                            *s = fixed;
-                            *o = l;
-                        })
-                }
-            }
-        });
+        let (_, len) = self.lines(axis);
+        let memo = memo.slices_mut(states.len(), unknown_state(), filler);
+        let repair = |s: &mut M::State, o: &mut M::Local| {
+            let mut fixed = *s;
+            relax(&num, std::slice::from_mut(&mut fixed), T::zero())
+                .map_err(|(_, e)| e)
+                .and_then(|()| model.local_of_state(&fixed))
+                .map(|l| {
+                    *s = fixed;
+                    *o = l;
+                })
+                .is_ok()
+        };
+        let valid = self.convert_remembering(states, len, memo, &filler, out, repair);
         valid
             .then_some(())
             .ok_or_else(|| self.first_error(states, axis, time))
+    }
+
+    /// The local states of `states` into `out` (sized to them) through the memo
+    /// `(inputs, results)`, in parallel chunks of `chunk` cells (a line of the frame):
+    /// each chunk converts the cells that changed together ([`recall_batch`],
+    /// [`Model::local_of_state_at`], compiled for the widest instruction set). A cell
+    /// whose conversion fails goes to `repair`, which returns whether it repaired the
+    /// state and wrote its local state. Returns whether every cell has its local state.
+    fn convert_remembering(
+        &self,
+        states: &mut [M::State],
+        chunk: usize,
+        (inputs, results): MemoSlices<'_, M::State, M::Local>,
+        filler: &M::Local,
+        out: &mut Vec<M::Local>,
+        repair: impl Fn(&mut M::State, &mut M::Local) -> bool + Sync,
+    ) -> bool {
+        let model = &self.model;
+        out.resize(states.len(), *filler);
+        let failed = AtomicBool::new(false);
+        let memo = inputs
+            .par_chunks_mut(chunk)
+            .zip(results.par_chunks_mut(chunk));
+        states
+            .par_chunks_mut(chunk)
+            .zip(memo)
+            .zip(out.par_chunks_mut(chunk))
+            .for_each_init(
+                || (Vec::new(), Vec::new()),
+                |scratch, ((s, (inputs, results)), o)| {
+                    widest(
+                        #[inline(always)]
+                        || {
+                            let memo = (&mut inputs[..], &mut results[..]);
+                            recall_batch(
+                                s,
+                                memo,
+                                (&mut scratch.0, &mut scratch.1),
+                                |s, at, r, ok| model.local_of_state_at(s, at, r, ok),
+                            );
+                        },
+                    );
+                    for (i, &good) in scratch.1.iter().enumerate() {
+                        if good {
+                            o[i] = results[i];
+                        } else if !repair(&mut s[i], &mut o[i]) {
+                            failed.store(true, Ordering::Relaxed);
+                        }
+                    }
+                },
+            );
+        !failed.into_inner()
     }
 
     /// The local states of `states` (held in frame `axis`) into `out`, or the first

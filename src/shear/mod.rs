@@ -142,6 +142,22 @@ pub trait ShearEnergy<T: Real>: Copy + Debug + PartialEq + Send + Sync + 'static
         )
     }
 
+    /// [`ShearEnergy::plane_energy_and_stress`] for the cells of a vectorized loop (the
+    /// batched conversions of [`SolidFluid`](crate::model::SolidFluid)), and whether the
+    /// result has its bits. Where the flag is false the caller evaluates
+    /// `plane_energy_and_stress` instead. An energy overrides it with a body without
+    /// branches, so that the compiler can compute several cells per instruction; the
+    /// default returns `plane_energy_and_stress` and `true`.
+    #[inline(always)]
+    fn plane_energy_and_stress_branchless(
+        &self,
+        rho: T,
+        g: &PlaneFinger<T>,
+    ) -> (T, PlaneDeviator<T>, bool) {
+        let (e, s) = self.plane_energy_and_stress(rho, g);
+        (e, s, true)
+    }
+
     /// Small-strain shear modulus `mu` (Pa): the modulus of Hooke's law `S = 2 mu dev(eps)`
     /// at the reference density, and the `mu` of the wave-speed estimate
     /// `c_t^2 = mu/rho` (paper §5.1.4).

@@ -2,6 +2,7 @@
 
 use super::{PlaneDeviator, PlaneFinger, ShearEnergy};
 use crate::error::check_param;
+use crate::real::{inverse_cube_root_of_normal, is_positive_normal};
 use crate::tensor::{det3, deviator};
 use crate::{Real, Result};
 use nalgebra::Matrix3;
@@ -130,7 +131,41 @@ impl<T: Real> ShearEnergy<T> for QuadraticShear<T> {
     /// `d^2`, and `S = -mu (rho/rho_0) (dev Gbar^2 - dev Gbar)`.
     #[inline(always)]
     fn plane_energy_and_stress(&self, rho: T, g: &PlaneFinger<T>) -> (T, PlaneDeviator<T>) {
-        let [a, b, c, d] = Self::plane_unimodular(g);
+        self.plane_closed_form(rho, g, g.det().inverse_cube_root())
+    }
+
+    /// The division-free inverse cube root without its branch: exact unless `det G` is
+    /// zero, negative, subnormal or not finite (where [`Real::inverse_cube_root`] takes
+    /// the standard library's path).
+    #[inline(always)]
+    fn plane_energy_and_stress_branchless(
+        &self,
+        rho: T,
+        g: &PlaneFinger<T>,
+    ) -> (T, PlaneDeviator<T>, bool) {
+        let k = inverse_cube_root_of_normal(g.det());
+        let (e, s) = self.plane_closed_form(rho, g, k);
+        (e, s, is_positive_normal(g.det()))
+    }
+
+    #[inline]
+    fn shear_modulus(&self) -> T {
+        self.mu
+    }
+
+    #[inline]
+    fn reference_density(&self) -> T {
+        self.rho0
+    }
+}
+
+impl<T: Real> QuadraticShear<T> {
+    /// The closed form of [`ShearEnergy::plane_energy_and_stress`], given
+    /// `k = (det G)^(-1/3)`.
+    #[inline(always)]
+    fn plane_closed_form(&self, rho: T, g: &PlaneFinger<T>, k: T) -> (T, PlaneDeviator<T>) {
+        let (g11, g12, g22, g33) = g.entries();
+        let [a, b, c, d] = [g11 * k, g12 * k, g22 * k, g33 * k];
         let one = T::one();
         let (b2, third) = (b * b, T::lit(1.0 / 3.0));
         let energy = self.energy_factor()
@@ -150,15 +185,5 @@ impl<T: Real> ShearEnergy<T> for QuadraticShear<T> {
                 s33: (q33 - mean) * scale,
             },
         )
-    }
-
-    #[inline]
-    fn shear_modulus(&self) -> T {
-        self.mu
-    }
-
-    #[inline]
-    fn reference_density(&self) -> T {
-        self.rho0
     }
 }

@@ -1,0 +1,409 @@
+//! The batched conversions of [`SolidFluid`] (`Model::local_at` and its siblings): the
+//! cells of a batch in blocks of [`BLOCK`], each block transposed into columns (one
+//! array per component), converted by one loop over the columns, and the results
+//! written back into the cells' local states.
+//!
+//! The loop's body is the arithmetic of the scalar conversions of the parent module,
+//! operation for operation, without their branches: every check is evaluated and
+//! combined into one flag per cell, where the scalar code returns at the first failure.
+//! Without branches, and reading and writing whole columns, the loop is compiled into
+//! vector instructions, four cells per instruction under AVX2 (`scheme::isa`). IEEE
+//! arithmetic gives the same bits in a vector lane as in a scalar register, and Rust
+//! contracts no multiply–add and reorders no sum, so each cell gets the bits of the
+//! scalar conversion (the test below compares them; `docs/performance.md`, change 24).
+//!
+//! The one branch of the scalar arithmetic is in the inverse cube root of the shear
+//! energy, for a `det G` that is not positive and normal: such a cell is flagged as
+//! inexact, and converted again by the scalar code.
+
+use super::{SolidFluid, SolidFluidLocal};
+use crate::Real;
+use crate::eos::HydroEos;
+use crate::model::{Model, write_ok};
+use crate::shear::ShearEnergy;
+use nalgebra::SVector;
+
+/// Cells per block: 32 cells' columns of inputs and results take about 10 kB (`f64`),
+/// well inside the first-level cache.
+const BLOCK: usize = 32;
+
+/// `C` columns of a block: component `k` of cell `j` at `[k][j]`.
+type Columns<T, const C: usize> = [[T; BLOCK]; C];
+
+/// The flags of the cells of a block: whether the conversion succeeded, and whether its
+/// arithmetic was exact (else the scalar conversion redoes the cell).
+#[derive(Clone, Copy)]
+struct Flags {
+    good: [bool; BLOCK],
+    exact: [bool; BLOCK],
+}
+
+/// Cell `j` of `columns`.
+#[inline(always)]
+fn cell_of<T: Real, const C: usize>(columns: &Columns<T, C>, j: usize) -> [T; C] {
+    let mut x = [T::zero(); C];
+    for (xk, column) in x.iter_mut().zip(columns) {
+        *xk = column[j];
+    }
+    x
+}
+
+/// Sets cell `j` of `columns` to `x`.
+#[inline(always)]
+fn set_cell<T: Real, const C: usize>(columns: &mut Columns<T, C>, j: usize, x: &[T; C]) {
+    for (column, &xk) in columns.iter_mut().zip(x) {
+        column[j] = xk;
+    }
+}
+
+/// Fresh columns (their first contents are never read).
+#[inline(always)]
+fn columns<T: Real, const C: usize>() -> Columns<T, C> {
+    [[T::zero(); BLOCK]; C]
+}
+
+/// Runs `convert` on the items of `inputs` named by `at`, a block at a time: `gather`
+/// copies the block's items into input columns, `convert` fills the result columns and
+/// the flags of its first `n` cells, and `scatter` writes a cell's result into its
+/// entry of `out` where it succeeded (field by field: a whole local state built first
+/// and then copied costs a copy of 256 bytes); a cell whose arithmetic was not exact
+/// goes through `redo` instead, which returns whether it succeeded.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn in_blocks<T: Real, I, O, const CI: usize, const CO: usize>(
+    inputs: &[I],
+    at: &[usize],
+    (out, ok): (&mut [O], &mut [bool]),
+    gather: impl Fn(&I) -> [T; CI],
+    convert: impl Fn(&Columns<T, CI>, usize, &mut Columns<T, CO>, &mut Flags),
+    scatter: impl Fn(&I, &Columns<T, CO>, usize, &mut O),
+    redo: impl Fn(&I, &mut O) -> bool,
+) {
+    let mut input = columns::<T, CI>();
+    let mut result = columns::<T, CO>();
+    let mut flags = Flags {
+        good: [false; BLOCK],
+        exact: [true; BLOCK],
+    };
+    for block in at.chunks(BLOCK) {
+        for (j, &i) in block.iter().enumerate() {
+            set_cell(&mut input, j, &gather(&inputs[i]));
+        }
+        convert(&input, block.len(), &mut result, &mut flags);
+        for (j, &i) in block.iter().enumerate() {
+            ok[i] = match (flags.exact[j], flags.good[j]) {
+                (true, true) => {
+                    scatter(&inputs[i], &result, j, &mut out[i]);
+                    true
+                }
+                (true, false) => false,
+                (false, _) => redo(&inputs[i], &mut out[i]),
+            };
+        }
+    }
+}
+
+/// Sets the scalars of a local state: the specific total energy, the sound speed,
+/// `e_s, e_g` and `S_11, S_12, S_33`.
+#[inline(always)]
+fn set_scalars<T: Real>(o: &mut SolidFluidLocal<T>, [e, c, es, eg, s11, s12, s33]: [T; 7]) {
+    o.energy = e;
+    o.sound_speed = c;
+    o.phase_energy = [es, eg];
+    o.s11 = s11;
+    o.s12 = s12;
+    o.s33 = s33;
+}
+
+/// The primitive variables of stored state `s`, given the computed ones `rho_s, rho_g,
+/// u, v, p_s, p_g`: the volume fraction and the cobasis are copies.
+#[inline(always)]
+fn prim_of_state<T: Real>(s: &SVector<T, 13>, [rs, rg, u, v, ps, pg]: [T; 6]) -> SVector<T, 12> {
+    SVector::from([s[5], rs, rg, u, v, ps, pg, s[6], s[8], s[7], s[9], s[10]])
+}
+
+impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> SolidFluid<T, E, S> {
+    /// `Model::local_at`.
+    #[inline(always)]
+    pub(super) fn local_batch(
+        &self,
+        prims: &[SVector<T, 12>],
+        at: &[usize],
+        out: &mut [SolidFluidLocal<T>],
+        ok: &mut [bool],
+    ) {
+        in_blocks(
+            prims,
+            at,
+            (out, ok),
+            #[inline(always)]
+            |w| w.data.0[0],
+            #[inline(always)]
+            |w: &Columns<T, 12>, n, r: &mut Columns<T, 14>, flags| {
+                for j in 0..n {
+                    let (l, good, exact) = self.local_test_and_state(&SVector::from(cell_of(w, j)));
+                    let (st, pe) = (&l.state, &l.phase_energy);
+                    let computed = [
+                        st[0],
+                        st[1],
+                        st[2],
+                        st[3],
+                        st[4],
+                        st[11],
+                        st[12],
+                        l.energy,
+                        l.sound_speed,
+                        pe[0],
+                        pe[1],
+                        l.s11,
+                        l.s12,
+                        l.s33,
+                    ];
+                    set_cell(r, j, &computed);
+                    (flags.good[j], flags.exact[j]) = (good, exact);
+                }
+            },
+            #[inline(always)]
+            |w, r, j, o| {
+                let c = |k: usize| r[k][j];
+                o.prim = *w;
+                for (n, k) in [0, 1, 2, 3, 4, 11, 12].into_iter().enumerate() {
+                    o.state[k] = c(n);
+                }
+                for (k, m) in [(5, 0), (6, 7), (7, 9), (8, 8), (9, 10), (10, 11)] {
+                    o.state[k] = w[m];
+                }
+                set_scalars(o, [c(7), c(8), c(9), c(10), c(11), c(12), c(13)]);
+            },
+            #[inline(always)]
+            |w, o| write_ok(self.local(w), o),
+        );
+    }
+
+    /// `Model::local_of_state_at`.
+    #[inline(always)]
+    pub(super) fn local_of_state_batch(
+        &self,
+        states: &[SVector<T, 13>],
+        at: &[usize],
+        out: &mut [SolidFluidLocal<T>],
+        ok: &mut [bool],
+    ) {
+        in_blocks(
+            states,
+            at,
+            (out, ok),
+            #[inline(always)]
+            |s| s.data.0[0],
+            #[inline(always)]
+            |s: &Columns<T, 13>, n, r: &mut Columns<T, 14>, flags| {
+                for j in 0..n {
+                    let s = SVector::from(cell_of(s, j));
+                    let (p, good, exact) = self.prim_with_shear_test(&s);
+                    let l = self.local_of_prim_with_shear(&s, &p);
+                    let (w, pe) = (&l.prim, &l.phase_energy);
+                    let computed = [
+                        w[1],
+                        w[2],
+                        w[3],
+                        w[4],
+                        w[5],
+                        w[6],
+                        l.state[4],
+                        l.energy,
+                        l.sound_speed,
+                        pe[0],
+                        pe[1],
+                        l.s11,
+                        l.s12,
+                        l.s33,
+                    ];
+                    set_cell(r, j, &computed);
+                    (flags.good[j], flags.exact[j]) = (good, exact);
+                }
+            },
+            #[inline(always)]
+            |s, r, j, o| {
+                let c = |k: usize| r[k][j];
+                o.state = *s;
+                o.state[4] = c(6);
+                o.prim = prim_of_state(s, [c(0), c(1), c(2), c(3), c(4), c(5)]);
+                set_scalars(o, [c(7), c(8), c(9), c(10), c(11), c(12), c(13)]);
+            },
+            #[inline(always)]
+            |s, o| write_ok(self.local_of_state(s), o),
+        );
+    }
+
+    /// `Model::nonconservative_of_state_at`.
+    #[inline(always)]
+    pub(super) fn nonconservative_of_state_batch(
+        &self,
+        states: &[SVector<T, 13>],
+        at: &[usize],
+        out: &mut [(SVector<T, 13>, SVector<T, 13>)],
+        ok: &mut [bool],
+    ) {
+        in_blocks(
+            states,
+            at,
+            (out, ok),
+            #[inline(always)]
+            |s| s.data.0[0],
+            #[inline(always)]
+            |s: &Columns<T, 13>, n, r: &mut Columns<T, 8>, flags| {
+                for j in 0..n {
+                    let ((w, dev, _), good, exact) =
+                        self.prim_with_shear_test(&SVector::from(cell_of(s, j)));
+                    let computed = [w[1], w[2], w[3], w[4], w[5], w[6], dev.s11, dev.s12];
+                    set_cell(r, j, &computed);
+                    (flags.good[j], flags.exact[j]) = (good, exact);
+                }
+            },
+            #[inline(always)]
+            |s, r, j, o| {
+                let c = |k: usize| r[k][j];
+                let w = prim_of_state(s, [c(0), c(1), c(2), c(3), c(4), c(5)]);
+                *o = Self::coefficients(&w, c(6), c(7));
+            },
+            #[inline(always)]
+            |s, o| write_ok(self.nonconservative_of_state(s), o),
+        );
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{Solid, presets};
+
+    /// States of every kind the batches meet: copper, air, mixtures, strained and
+    /// compressed, and inadmissible ones (each rule of spec §2.6 broken somewhere), in
+    /// more cells than a block.
+    fn states(model: &SolidFluid) -> Vec<SVector<f64, 13>> {
+        let rho0 = model.solid().reference_density();
+        let mut out = Vec::new();
+        for i in 0..150 {
+            let x = i as f64 / 150.0;
+            let wave = (29.0 * x).sin();
+            let alpha = [1.0 - 1e-4, 1e-4, 0.5 + 0.4 * wave][i % 3];
+            let rho_s = rho0 * (1.0 + 0.05 * wave);
+            let j = (rho_s / rho0).cbrt();
+            let shear = 0.02 * (13.0 * x).cos();
+            let w = SVector::from([
+                alpha,
+                rho_s,
+                1.2 * (1.0 + 0.5 * wave.abs()),
+                300.0 * wave,
+                40.0 * (7.0 * x).cos(),
+                1e5 + 3e9 * wave.abs(),
+                1e5 + 3e4 * wave.abs(),
+                j * (1.0 + shear),
+                shear,
+                0.5 * shear,
+                j,
+                j,
+            ]);
+            let mut s = model.state(&model.local(&w).expect("admissible test state"));
+            // Break one rule in some cells.
+            match i % 11 {
+                3 => s[5] = 1.5,
+                5 => s[0] = -s[0],
+                7 => s[11] = -1e20 * s[0],
+                8 => s[2] = f64::NAN,
+                9 => s[10] = -s[10],
+                // A tiny cobasis: `det G` subnormal, the inexact path (the state is
+                // admissible all the same).
+                10 => {
+                    for k in 6..11 {
+                        s[k] *= 1e-53;
+                    }
+                }
+                _ => {}
+            }
+            out.push(s);
+        }
+        out
+    }
+
+    /// Each batched conversion gives, cell by cell, the bits and the success of the
+    /// scalar one, on AVX2 (the kernel the schemes run) and on baseline code.
+    #[test]
+    fn batched_conversions_give_the_scalar_bits() {
+        let cu: Solid = presets::copper(presets::COPPER_YIELD_IMPACT).unwrap();
+        let model = SolidFluid::new(cu, presets::air());
+        let states = states(&model);
+        let n = states.len();
+        let prims: Vec<_> = states
+            .iter()
+            .map(|s| {
+                model.prim(s).unwrap_or_else(|_| {
+                    // An inadmissible primitive vector for `local`.
+                    let mut w = model.prim(&states[0]).unwrap();
+                    w[2] = -1.0;
+                    w
+                })
+            })
+            .collect();
+        // Every other cell, out of order: `at` need not be sorted or complete.
+        let at: Vec<usize> = (0..n).rev().filter(|i| i % 2 == 0).collect();
+        let placeholder = model.local_of_state(&states[0]).unwrap();
+        let run = |avx2: bool| {
+            let mut locals = vec![placeholder; n];
+            let mut from_prims = vec![placeholder; n];
+            let mut coeffs = vec![model.nonconservative(&placeholder); n];
+            let mut oks = [vec![false; n], vec![false; n], vec![false; n]];
+            let mut go = || {
+                let [a, b, c] = &mut oks;
+                model.local_of_state_at(&states, &at, &mut locals, a);
+                model.local_at(&prims, &at, &mut from_prims, b);
+                model.nonconservative_of_state_at(&states, &at, &mut coeffs, c);
+            };
+            if avx2 {
+                crate::scheme::isa::widest(&mut go);
+            } else {
+                go();
+            }
+            (locals, from_prims, coeffs, oks)
+        };
+        let bits = |l: &SolidFluidLocal<f64>| format!("{:?}", l.state.map(f64::to_bits));
+        for avx2 in [true, false] {
+            let (locals, from_prims, coeffs, oks) = run(avx2);
+            let (mut good, mut bad) = (0, 0);
+            for &i in &at {
+                let scalar = model.local_of_state(&states[i]);
+                assert_eq!(oks[0][i], scalar.is_ok(), "cell {i}");
+                if let Ok(l) = scalar {
+                    assert_eq!(format!("{l:?}"), format!("{:?}", locals[i]), "cell {i}");
+                    assert_eq!(bits(&l), bits(&locals[i]));
+                    good += 1;
+                } else {
+                    bad += 1;
+                }
+                let scalar = model.local(&prims[i]);
+                assert_eq!(oks[1][i], scalar.is_ok(), "cell {i}");
+                if let Ok(l) = scalar {
+                    assert_eq!(format!("{l:?}"), format!("{:?}", from_prims[i]), "cell {i}");
+                }
+                let scalar = model.nonconservative_of_state(&states[i]);
+                assert_eq!(oks[2][i], scalar.is_ok(), "cell {i}");
+                if let Ok(hk) = scalar {
+                    assert_eq!(format!("{hk:?}"), format!("{:?}", coeffs[i]), "cell {i}");
+                }
+            }
+            // Both outcomes were exercised, the inexact path too, and the cells outside
+            // `at` were not touched.
+            assert!(good > 30 && bad > 10, "{good} good, {bad} bad");
+            let subnormal = |i: &usize| {
+                let g = SolidFluid::<f64>::finger_of_state(&states[*i]).det();
+                g > 0.0 && !g.is_normal()
+            };
+            assert!(at.iter().any(|&i| subnormal(&i) && oks[0][i] && oks[2][i]));
+            assert!(
+                (0..n)
+                    .filter(|i| i % 2 == 1)
+                    .all(|i| !oks[0][i] && locals[i] == placeholder)
+            );
+        }
+    }
+}

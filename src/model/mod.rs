@@ -190,8 +190,9 @@ pub trait Model<T: Real>: Clone + Debug + Send + Sync + 'static {
     ///
     /// The batched conversions give the bits of one call per cell. The defaults make
     /// those calls; a model overrides them where several cells can share vector
-    /// instructions ([`SolidFluid`] does, four at a time), and the schemes call them
-    /// where they convert many cells at once (the MUSCL–Hancock step of a line).
+    /// instructions ([`SolidFluid`] converts blocks of cells in one vectorized loop),
+    /// and the schemes call them where they convert many cells at once (the stages of
+    /// the MUSCL–Hancock step of a line, the validations after each sweep).
     #[inline(always)]
     fn local_at(
         &self,

@@ -198,9 +198,6 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> SolidFluid<T, E, S> {
         check_positive("det E", det)
     }
 
-    /// The primitive variables of a stored state with the solid's deviator and the
-    /// phases' full specific energies `(e_s, e_g)`, from one evaluation of the shear
-    /// energy (the errors of [`Model::prim`]).
     /// The arithmetic of `prim_with_shear` without branches, for the batched
     /// conversions: the result, whether it passes the tests of `unpressured_prim` and
     /// `set_pressures`, and whether the shear energy's arithmetic had its exact path
@@ -229,6 +226,9 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> SolidFluid<T, E, S> {
         (self.assemble(w, ee, &dev), admissible, exact)
     }
 
+    /// The primitive variables of a stored state with the solid's deviator and the
+    /// phases' full specific energies `(e_s, e_g)`, from one evaluation of the shear
+    /// energy (the errors of [`Model::prim`]).
     #[inline(always)]
     fn prim_with_shear(&self, s: &SVector<T, 13>) -> Result<PrimWithShear<T>, StateError> {
         let mut w = Self::unpressured_prim(s)?;
@@ -378,6 +378,35 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> SolidFluid<T, E, S> {
         self.finish(w, dev, state, [es, eg], energy)
     }
 
+    /// The local state of stored state `s` from its `prim_with_shear`: the total energy
+    /// is that of the phases, the other stored components those of `s`.
+    #[inline(always)]
+    fn local_of_prim_with_shear(
+        &self,
+        s: &SVector<T, 13>,
+        (w, dev, energies): &PrimWithShear<T>,
+    ) -> SolidFluidLocal<T> {
+        let rho = s[0] + s[1];
+        let (u, v) = (w[3], w[4]);
+        let energy = (s[11] + s[12]) / rho + T::lit(0.5) * (u * u + v * v);
+        let mut state = *s;
+        state[4] = rho * energy;
+        self.finish(w, dev, state, *energies, energy)
+    }
+
+    /// The mixture's longitudinal sound speed (spec §2.7) at volume fraction `a_s`,
+    /// phase densities and pressures, and mixture density `rho`:
+    /// `c^2 = Y_s (c_s^2 + 4/3 mu/rho_s) + Y_g c_g^2
+    ///      = (alpha_s (K_s + 4/3 mu) + alpha_g K_g)/rho`, one division, not four.
+    #[inline(always)]
+    fn mixture_sound_speed(&self, a_s: T, [rs, rg]: [T; 2], [ps, pg]: [T; 2], rho: T) -> T {
+        let a_g = T::one() - a_s;
+        let mu = self.solid.shear().shear_modulus();
+        let k_s = self.solid.eos().bulk_modulus(rs, ps) + T::lit(4.0 / 3.0) * mu;
+        let k_g = self.fluid.eos().bulk_modulus(rg, pg);
+        ((a_s * k_s + a_g * k_g) / rho).sqrt()
+    }
+
     /// The local state of checked primitive variables `w`, with the solid deviator `dev`,
     /// the stored state `state` they stand for (its total energy that of the phases),
     /// the phases' full specific energies and the mixture specific total energy: adds
@@ -404,39 +433,6 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> SolidFluid<T, E, S> {
             s12,
             s33: dev.s33,
         }
-    }
-}
-
-impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> SolidFluid<T, E, S> {
-    /// The mixture's longitudinal sound speed (spec §2.7) at volume fraction `a_s`,
-    /// phase densities and pressures, and mixture density `rho`:
-    /// `c^2 = Y_s (c_s^2 + 4/3 mu/rho_s) + Y_g c_g^2
-    ///      = (alpha_s (K_s + 4/3 mu) + alpha_g K_g)/rho`, one division, not four.
-    #[inline(always)]
-    fn mixture_sound_speed(&self, a_s: T, [rs, rg]: [T; 2], [ps, pg]: [T; 2], rho: T) -> T {
-        let a_g = T::one() - a_s;
-        let mu = self.solid.shear().shear_modulus();
-        let k_s = self.solid.eos().bulk_modulus(rs, ps) + T::lit(4.0 / 3.0) * mu;
-        let k_g = self.fluid.eos().bulk_modulus(rg, pg);
-        ((a_s * k_s + a_g * k_g) / rho).sqrt()
-    }
-}
-
-impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> SolidFluid<T, E, S> {
-    /// The local state of stored state `s` from its `prim_with_shear`: the total energy
-    /// is that of the phases, the other stored components those of `s`.
-    #[inline(always)]
-    fn local_of_prim_with_shear(
-        &self,
-        s: &SVector<T, 13>,
-        (w, dev, energies): &PrimWithShear<T>,
-    ) -> SolidFluidLocal<T> {
-        let rho = s[0] + s[1];
-        let (u, v) = (w[3], w[4]);
-        let energy = (s[11] + s[12]) / rho + T::lit(0.5) * (u * u + v * v);
-        let mut state = *s;
-        state[4] = rho * energy;
-        self.finish(w, dev, state, *energies, energy)
     }
 }
 

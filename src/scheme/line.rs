@@ -49,6 +49,7 @@ pub(crate) struct LineSweep<T: Real, M: Model<T>> {
     /// Whether each extended cell counts as solid (filled only with sliding).
     solid: Vec<bool>,
     faces: Vec<FaceFluxes<T, M::State>>,
+    /// The MUSCL–Hancock stages' work buffers.
     hancock: HancockBuffers<T, M>,
     /// The line after the sweep and the relaxations.
     pub next: Vec<M::State>,

@@ -64,7 +64,9 @@ pub(crate) fn recall<'a, T: Real, S: Vector<T>, O: Copy, E>(
 /// the remembered one where `inputs[i]` is bit for bit `last_inputs[i]` (and not fresh),
 /// otherwise the one `compute` gives, remembered where it succeeds. `compute(inputs, at,
 /// results, ok)` converts the cells `at` together, as [`Model::local_of_state_at`]
-/// does. On return `ok[i]` tells whether cell `i` has its result; `at` is scratch.
+/// does: it sets `ok[i]` for each of them and writes `results[i]` only where it
+/// succeeds, so a failed cell keeps its remembered pair. On return `ok[i]` tells whether
+/// cell `i` has its result; `at` is scratch.
 ///
 /// [`Model::local_of_state_at`]: crate::model::Model::local_of_state_at
 #[inline(always)]

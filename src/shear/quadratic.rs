@@ -135,8 +135,8 @@ impl<T: Real> ShearEnergy<T> for QuadraticShear<T> {
     }
 
     /// The division-free inverse cube root without its branch: exact unless `det G` is
-    /// zero, negative, subnormal or not finite (where [`Real::inverse_cube_root`] takes
-    /// the standard library's path).
+    /// not a positive normal number (where [`Real::inverse_cube_root`] takes the standard
+    /// library's path).
     #[inline(always)]
     fn plane_energy_and_stress_branchless(
         &self,

@@ -13,8 +13,9 @@
 //! scalar conversion (the test below compares them; `docs/performance.md`, change 24).
 //!
 //! The one branch of the scalar arithmetic is in the inverse cube root of the shear
-//! energy, for a `det G` that is not positive and normal: such a cell is flagged as
-//! inexact, and converted again by the scalar code.
+//! energy, for a `det G` that is not a positive normal number (zero, subnormal, infinite
+//! or NaN): such a cell is flagged as inexact, and converted again by the scalar code,
+//! as is every cell that fails the test.
 
 use super::{SolidFluid, SolidFluidLocal};
 use crate::Real;
@@ -23,16 +24,15 @@ use crate::model::{Model, write_ok};
 use crate::shear::ShearEnergy;
 use nalgebra::SVector;
 
-/// Cells per block: 32 cells' columns of inputs and results take about 10 kB (`f64`),
+/// Cells per block: 32 cells' columns of inputs and results take about 7 kB (`f64`),
 /// well inside the first-level cache.
 const BLOCK: usize = 32;
 
 /// `C` columns of a block: component `k` of cell `j` at `[k][j]`.
 type Columns<T, const C: usize> = [[T; BLOCK]; C];
 
-/// The flags of the cells of a block: whether the conversion succeeded, and whether its
-/// arithmetic was exact (else the scalar conversion redoes the cell).
-#[derive(Clone, Copy)]
+/// The flags of the cells of a block: whether the conversion passed its one-pass test,
+/// and whether its arithmetic was exact (else the scalar conversion redoes the cell).
 struct Flags {
     good: [bool; BLOCK],
     exact: [bool; BLOCK],
@@ -65,9 +65,11 @@ fn columns<T: Real, const C: usize>() -> Columns<T, C> {
 /// Runs `convert` on the items of `inputs` named by `at`, a block at a time: `gather`
 /// copies the block's items into input columns, `convert` fills the result columns and
 /// the flags of its first `n` cells, and `scatter` writes a cell's result into its
-/// entry of `out` where it succeeded (field by field: a whole local state built first
-/// and then copied costs a copy of 256 bytes); a cell whose arithmetic was not exact
-/// goes through `redo` instead, which returns whether it succeeded.
+/// entry of `out` where it passed the test and was exact (field by field: a whole local
+/// state built first and then copied costs a copy of 256 bytes). Every other cell goes
+/// through `redo`, the scalar conversion, which writes only a success and returns
+/// whether it succeeded: a rejection is then the scalar code's by construction, and
+/// rejected cells are rare.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 fn in_blocks<T: Real, I, O, const CI: usize, const CO: usize>(
@@ -91,13 +93,11 @@ fn in_blocks<T: Real, I, O, const CI: usize, const CO: usize>(
         }
         convert(&input, block.len(), &mut result, &mut flags);
         for (j, &i) in block.iter().enumerate() {
-            ok[i] = match (flags.exact[j], flags.good[j]) {
-                (true, true) => {
-                    scatter(&inputs[i], &result, j, &mut out[i]);
-                    true
-                }
-                (true, false) => false,
-                (false, _) => redo(&inputs[i], &mut out[i]),
+            ok[i] = if flags.exact[j] && flags.good[j] {
+                scatter(&inputs[i], &result, j, &mut out[i]);
+                true
+            } else {
+                redo(&inputs[i], &mut out[i])
             };
         }
     }
@@ -321,6 +321,13 @@ mod tests {
                 }
                 _ => {}
             }
+            // A tiny cobasis in an inadmissible state: redone, and rejected.
+            if i % 13 == 12 {
+                for k in 6..11 {
+                    s[k] *= 1e-53;
+                }
+                s[5] = 1.5;
+            }
             out.push(s);
         }
         out
@@ -400,9 +407,25 @@ mod tests {
             };
             assert!(at.iter().any(|&i| subnormal(&i) && oks[0][i] && oks[2][i]));
             assert!(
-                (0..n)
-                    .filter(|i| i % 2 == 1)
-                    .all(|i| !oks[0][i] && locals[i] == placeholder)
+                at.iter()
+                    .any(|&i| subnormal(&i) && !oks[0][i] && !oks[2][i])
+            );
+            let untouched = |i: usize| {
+                locals[i] == placeholder
+                    && from_prims[i] == placeholder
+                    && coeffs[i] == model.nonconservative(&placeholder)
+            };
+            let outside = (0..n).filter(|i| i % 2 == 1);
+            assert!(
+                outside
+                    .clone()
+                    .all(|i| oks.iter().all(|ok| !ok[i]) && untouched(i))
+            );
+            // A rejected cell keeps its entry too.
+            assert!(
+                at.iter()
+                    .filter(|&&i| !oks[0][i])
+                    .all(|&i| locals[i] == placeholder)
             );
         }
     }

@@ -201,9 +201,7 @@ pub trait Model<T: Real>: Clone + Debug + Send + Sync + 'static {
         out: &mut [Self::Local],
         ok: &mut [bool],
     ) {
-        for &i in at {
-            ok[i] = write_ok(self.local(&prims[i]), &mut out[i]);
-        }
+        each_at(prims, at, (out, ok), |w| self.local(w));
     }
 
     /// [`Model::local_of_state`] of `states[i]` for each `i` of `at`, into `out[i]` and
@@ -216,9 +214,7 @@ pub trait Model<T: Real>: Clone + Debug + Send + Sync + 'static {
         out: &mut [Self::Local],
         ok: &mut [bool],
     ) {
-        for &i in at {
-            ok[i] = write_ok(self.local_of_state(&states[i]), &mut out[i]);
-        }
+        each_at(states, at, (out, ok), |s| self.local_of_state(s));
     }
 
     /// [`Model::nonconservative_of_state`] of `states[i]` for each `i` of `at`, into
@@ -231,9 +227,7 @@ pub trait Model<T: Real>: Clone + Debug + Send + Sync + 'static {
         out: &mut [(Self::State, Self::State)],
         ok: &mut [bool],
     ) {
-        for &i in at {
-            ok[i] = write_ok(self.nonconservative_of_state(&states[i]), &mut out[i]);
-        }
+        each_at(states, at, (out, ok), |s| self.nonconservative_of_state(s));
     }
 
     /// The stored state of a local state.
@@ -325,6 +319,20 @@ pub trait Model<T: Real>: Clone + Debug + Send + Sync + 'static {
     /// the hoop work `alpha_k sigma_thth,k u` of the phase energies; nothing for the
     /// volume fraction and the in-plane cobasis.
     fn axisymmetric_source(&self, local: &Self::Local, flux: &Self::State) -> Self::State;
+}
+
+/// `convert` of `inputs[i]` for each `i` of `at`, written as the batched conversions of
+/// [`Model`] write their results (`out[i]` where it succeeds, the success in `ok[i]`).
+#[inline(always)]
+fn each_at<I, O, E>(
+    inputs: &[I],
+    at: &[usize],
+    (out, ok): (&mut [O], &mut [bool]),
+    convert: impl Fn(&I) -> std::result::Result<O, E>,
+) {
+    for &i in at {
+        ok[i] = write_ok(convert(&inputs[i]), &mut out[i]);
+    }
 }
 
 /// `result` into `out` if it is a value; whether it was.

@@ -173,7 +173,7 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> SolidFluid<T, E, S> {
         let inv_rho = rho.recip();
         let (u, v) = (s[2] * inv_rho, s[3] * inv_rho);
         let z = T::zero();
-        let w = SVector::from([a_s, rs, rg, u, v, z, z, s[6], s[8], s[7], s[9], s[10]]);
+        let w = prim_of_state(s, [rs, rg, u, v, z, z]);
         let det = Self::cobasis_determinant(&w);
         let admissible = (a_s > z)
             & (a_s < T::one())
@@ -360,21 +360,10 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> SolidFluid<T, E, S> {
         let es = eos_s.internal_energy(rs, ps) + ee;
         let eg = eos_g.internal_energy(rg, pg);
         let energy = (ms * es + mg * eg) / rho + T::lit(0.5) * (u * u + v * v);
-        let state = SVector::from([
-            ms,
-            mg,
-            rho * u,
-            rho * v,
-            rho * energy,
-            a_s,
-            w[7],
-            w[9],
-            w[8],
-            w[10],
-            w[11],
-            ms * es,
-            mg * eg,
-        ]);
+        let state = state_of_prim(
+            w,
+            [ms, mg, rho * u, rho * v, rho * energy, ms * es, mg * eg],
+        );
         self.finish(w, dev, state, [es, eg], energy)
     }
 
@@ -434,6 +423,30 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> SolidFluid<T, E, S> {
             s33: dev.s33,
         }
     }
+}
+
+/// The primitive variables of stored state `s` from the computed ones `rho_s, rho_g, u,
+/// v, p_s, p_g`: the volume fraction and the cobasis are copies (stored order `A1, B1,
+/// A2, B2` at 6..10, primitive order `A1, A2, B1, B2` at 7..10).
+#[inline(always)]
+pub(super) fn prim_of_state<T: Real>(
+    s: &SVector<T, 13>,
+    [rs, rg, u, v, ps, pg]: [T; 6],
+) -> SVector<T, 12> {
+    SVector::from([s[5], rs, rg, u, v, ps, pg, s[6], s[8], s[7], s[9], s[10]])
+}
+
+/// The stored state of primitive variables `w` from its computed components
+/// `alpha_s rho_s, alpha_g rho_g, rho u, rho v, rho E, alpha_s rho_s e_s,
+/// alpha_g rho_g e_g`: the volume fraction and the cobasis are copies.
+#[inline(always)]
+pub(super) fn state_of_prim<T: Real>(
+    w: &SVector<T, 12>,
+    [ms, mg, mu, mv, me, mes, meg]: [T; 7],
+) -> SVector<T, 13> {
+    SVector::from([
+        ms, mg, mu, mv, me, w[0], w[7], w[9], w[8], w[10], w[11], mes, meg,
+    ])
 }
 
 /// Primitive variables, solid deviator and the phases' full specific energies

@@ -17,7 +17,7 @@
 //! or NaN): such a cell is flagged as inexact, and converted again by the scalar code,
 //! as is every cell that fails the test.
 
-use super::{SolidFluid, SolidFluidLocal};
+use super::{SolidFluid, SolidFluidLocal, prim_of_state, state_of_prim};
 use crate::Real;
 use crate::eos::HydroEos;
 use crate::model::{Model, write_ok};
@@ -71,7 +71,6 @@ fn columns<T: Real, const C: usize>() -> Columns<T, C> {
 /// whether it succeeded: a rejection is then the scalar code's by construction, and
 /// rejected cells are rare.
 #[inline(always)]
-#[allow(clippy::too_many_arguments)]
 fn in_blocks<T: Real, I, O, const CI: usize, const CO: usize>(
     inputs: &[I],
     at: &[usize],
@@ -103,8 +102,15 @@ fn in_blocks<T: Real, I, O, const CI: usize, const CO: usize>(
     }
 }
 
-/// Sets the scalars of a local state: the specific total energy, the sound speed,
-/// `e_s, e_g` and `S_11, S_12, S_33`.
+/// The scalars of a local state: the specific total energy, the sound speed, `e_s, e_g`
+/// and `S_11, S_12, S_33` (the last seven result columns of both local-state kernels).
+#[inline(always)]
+fn scalars_of<T: Real>(l: &SolidFluidLocal<T>) -> [T; 7] {
+    let [es, eg] = l.phase_energy;
+    [l.energy, l.sound_speed, es, eg, l.s11, l.s12, l.s33]
+}
+
+/// Sets the scalars of [`scalars_of`] in a local state.
 #[inline(always)]
 fn set_scalars<T: Real>(o: &mut SolidFluidLocal<T>, [e, c, es, eg, s11, s12, s33]: [T; 7]) {
     o.energy = e;
@@ -113,13 +119,6 @@ fn set_scalars<T: Real>(o: &mut SolidFluidLocal<T>, [e, c, es, eg, s11, s12, s33
     o.s11 = s11;
     o.s12 = s12;
     o.s33 = s33;
-}
-
-/// The primitive variables of stored state `s`, given the computed ones `rho_s, rho_g,
-/// u, v, p_s, p_g`: the volume fraction and the cobasis are copies.
-#[inline(always)]
-fn prim_of_state<T: Real>(s: &SVector<T, 13>, [rs, rg, u, v, ps, pg]: [T; 6]) -> SVector<T, 12> {
-    SVector::from([s[5], rs, rg, u, v, ps, pg, s[6], s[8], s[7], s[9], s[10]])
 }
 
 impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> SolidFluid<T, E, S> {
@@ -142,22 +141,11 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> SolidFluid<T, E, S> {
             |w: &Columns<T, 12>, n, r: &mut Columns<T, 14>, flags| {
                 for j in 0..n {
                     let (l, good, exact) = self.local_test_and_state(&SVector::from(cell_of(w, j)));
-                    let (st, pe) = (&l.state, &l.phase_energy);
+                    let st = &l.state;
+                    let [e, c, es, eg, s11, s12, s33] = scalars_of(&l);
                     let computed = [
-                        st[0],
-                        st[1],
-                        st[2],
-                        st[3],
-                        st[4],
-                        st[11],
-                        st[12],
-                        l.energy,
-                        l.sound_speed,
-                        pe[0],
-                        pe[1],
-                        l.s11,
-                        l.s12,
-                        l.s33,
+                        st[0], st[1], st[2], st[3], st[4], st[11], st[12], e, c, es, eg, s11, s12,
+                        s33,
                     ];
                     set_cell(r, j, &computed);
                     (flags.good[j], flags.exact[j]) = (good, exact);
@@ -167,12 +155,7 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> SolidFluid<T, E, S> {
             |w, r, j, o| {
                 let c = |k: usize| r[k][j];
                 o.prim = *w;
-                for (n, k) in [0, 1, 2, 3, 4, 11, 12].into_iter().enumerate() {
-                    o.state[k] = c(n);
-                }
-                for (k, m) in [(5, 0), (6, 7), (7, 9), (8, 8), (9, 10), (10, 11)] {
-                    o.state[k] = w[m];
-                }
+                o.state = state_of_prim(w, [c(0), c(1), c(2), c(3), c(4), c(5), c(6)]);
                 set_scalars(o, [c(7), c(8), c(9), c(10), c(11), c(12), c(13)]);
             },
             #[inline(always)]
@@ -201,22 +184,10 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> SolidFluid<T, E, S> {
                     let s = SVector::from(cell_of(s, j));
                     let (p, good, exact) = self.prim_with_shear_test(&s);
                     let l = self.local_of_prim_with_shear(&s, &p);
-                    let (w, pe) = (&l.prim, &l.phase_energy);
+                    let w = &l.prim;
+                    let [e, c, es, eg, s11, s12, s33] = scalars_of(&l);
                     let computed = [
-                        w[1],
-                        w[2],
-                        w[3],
-                        w[4],
-                        w[5],
-                        w[6],
-                        l.state[4],
-                        l.energy,
-                        l.sound_speed,
-                        pe[0],
-                        pe[1],
-                        l.s11,
-                        l.s12,
-                        l.s33,
+                        w[1], w[2], w[3], w[4], w[5], w[6], l.state[4], e, c, es, eg, s11, s12, s33,
                     ];
                     set_cell(r, j, &computed);
                     (flags.good[j], flags.exact[j]) = (good, exact);

@@ -4,7 +4,7 @@
 
 use super::isa::widest;
 use super::memo::{MemoSlices, recall, recall_batch};
-use super::{Boundary, Reconstruction};
+use super::{Boundary, Limiter, Reconstruction};
 use crate::model::{GhostFluid, Model, Vector};
 use crate::relax::Relaxation;
 use crate::riemann::{FaceFlux, RiemannSolver};
@@ -253,27 +253,23 @@ impl<T: Real, M: Model<T>> LineSweep<T, M> {
         let at_interface = |e: usize| {
             model.sliding().is_some() && (solid[e - 1] != solid[e] || solid[e + 1] != solid[e])
         };
-        let half = T::lit(0.5);
-        let at = &mut h.at;
-        at.clear();
-        for e in 1..extended - 1 {
-            if at_interface(e) {
-                continue;
-            }
-            let w = model.prim_of(&locals[e]);
-            let (wl, wr) = (model.prim_of(&locals[e - 1]), model.prim_of(&locals[e + 1]));
-            let mut delta = M::Prim::zeros();
-            let mut flat = true;
-            for k in 0..M::Prim::LEN {
-                delta[k] = limiter.slope(w[k] - wl[k], wr[k] - w[k]) * half;
-                flat &= delta[k] == T::zero();
-            }
-            if !flat {
-                h.face_prims[0][e] = w - delta;
-                h.face_prims[1][e] = w + delta;
-                at.push(e);
+        // One loop per limiter, so that the limiter is a constant in it.
+        let (prims, at) = (&mut h.face_prims, &mut h.at);
+        match limiter {
+            Limiter::Minmod => slopes(model, locals, at_interface, prims, at, |a, b| {
+                Limiter::Minmod.slope(a, b)
+            }),
+            Limiter::VanLeer => slopes(model, locals, at_interface, prims, at, |a, b| {
+                Limiter::VanLeer.slope(a, b)
+            }),
+            Limiter::MonotonizedCentral => {
+                slopes(model, locals, at_interface, prims, at, |a, b| {
+                    Limiter::MonotonizedCentral.slope(a, b)
+                })
             }
         }
+        let half = T::lit(0.5);
+        let at = &mut h.at;
         let [ok_m, ok_p] = &mut h.ok;
         let [lm, lp] = &mut h.face_locals;
         model.local_at(&h.face_prims[0], at, lm, ok_m);
@@ -396,6 +392,41 @@ impl<T: Real, M: Model<T>> LineSweep<T, M> {
             .collect();
         for (i, v) in fixes {
             self.next[i] = model.set_tangential_velocity(&self.next[i], v);
+        }
+    }
+}
+
+/// Stage 1 of [`LineSweep::reconstruct`]: the face primitives `W ∓ δW/2` (into
+/// `face_prims`) of the extended cells with a non-zero limited slope `δW`, listed in
+/// `at`; cells next to a material interface (`at_interface`) are left out. `slope` is
+/// the limiter's [`Limiter::slope`].
+#[inline(always)]
+fn slopes<T: Real, M: Model<T>>(
+    model: &M,
+    locals: &[M::Local],
+    at_interface: impl Fn(usize) -> bool,
+    face_prims: &mut [Vec<M::Prim>; 2],
+    at: &mut Vec<usize>,
+    slope: impl Fn(T, T) -> T,
+) {
+    let half = T::lit(0.5);
+    at.clear();
+    for e in 1..locals.len() - 1 {
+        if at_interface(e) {
+            continue;
+        }
+        let w = model.prim_of(&locals[e]);
+        let (wl, wr) = (model.prim_of(&locals[e - 1]), model.prim_of(&locals[e + 1]));
+        let mut delta = M::Prim::zeros();
+        let mut flat = true;
+        for k in 0..M::Prim::LEN {
+            delta[k] = slope(w[k] - wl[k], wr[k] - w[k]) * half;
+            flat &= delta[k] == T::zero();
+        }
+        if !flat {
+            face_prims[0][e] = w - delta;
+            face_prims[1][e] = w + delta;
+            at.push(e);
         }
     }
 }

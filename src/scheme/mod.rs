@@ -201,12 +201,16 @@ pub enum Limiter {
 
 impl Limiter {
     /// The limited slope of the differences `a` and `b`.
-    #[inline]
+    ///
+    /// Without branches: the limiter's formula is evaluated for every `a, b` and
+    /// replaced by zero where `a b <= 0` (a select, where its value may be infinite or
+    /// NaN, e.g. van Leer's at `a = -b`). In a sweep the sign of `a b` changes from
+    /// component to component and cell to cell in no pattern a branch predictor could
+    /// learn, and once `self` is a constant (the sweep calls it for each limiter in its own loop) the loop over
+    /// the components compiles to vector instructions.
+    #[inline(always)]
     pub fn slope<T: Real>(self, a: T, b: T) -> T {
-        if a * b <= T::zero() {
-            return T::zero();
-        }
-        match self {
+        let limited = match self {
             Limiter::Minmod => a.signum() * a.abs().min(b.abs()),
             Limiter::VanLeer => T::lit(2.0) * a * b / (a + b),
             Limiter::MonotonizedCentral => {
@@ -216,6 +220,11 @@ impl Limiter {
                         .min(two * b.abs())
                         .min(T::lit(0.5) * (a + b).abs())
             }
+        };
+        if a * b <= T::zero() {
+            T::zero()
+        } else {
+            limited
         }
     }
 }
@@ -295,5 +304,78 @@ impl<T: Real> Grid<T> {
     /// Centre of cell `i` (m).
     pub fn centre(&self, i: usize) -> T {
         self.x_min + (T::lit(i as f64) + T::lit(0.5)) * self.dx
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Limiter;
+    use proptest::prelude::*;
+
+    /// Differences from 1e-12 to 1e12 in magnitude, of either sign.
+    fn difference() -> impl Strategy<Value = f64> {
+        (-12.0f64..12.0, any::<bool>()).prop_map(|(e, neg)| {
+            let x = 10f64.powf(e);
+            if neg { -x } else { x }
+        })
+    }
+
+    const ALL: [Limiter; 3] = [
+        Limiter::Minmod,
+        Limiter::VanLeer,
+        Limiter::MonotonizedCentral,
+    ];
+
+    proptest! {
+        /// The limiters' defining properties (Sweby's TVD region): zero slope at an
+        /// extremum (`a b <= 0`, a positive zero, never the NaN of van Leer's formula at
+        /// `a = -b`), otherwise the sign of `a` and at most twice the smaller difference
+        /// in magnitude; symmetric in `a, b`. Minmod is the smaller difference itself and
+        /// the monotonized central limiter the smallest of `2a`, `2b`, `(a + b)/2`.
+        #[test]
+        fn limited_slopes_have_their_closed_forms(a in difference(), b in difference()) {
+            for limiter in ALL {
+                let s = limiter.slope(a, b);
+                prop_assert_eq!(s.to_bits(), limiter.slope(b, a).to_bits());
+                if a * b <= 0.0 {
+                    prop_assert_eq!(s.to_bits(), 0.0f64.to_bits());
+                    continue;
+                }
+                prop_assert_eq!(s.signum(), a.signum());
+                prop_assert!(s.abs() <= 2.0 * a.abs().min(b.abs()) * (1.0 + 4.0 * f64::EPSILON));
+            }
+            if a * b > 0.0 {
+                let smaller = if a.abs() <= b.abs() { a } else { b };
+                prop_assert_eq!(Limiter::Minmod.slope(a, b), smaller);
+                let mc = [2.0 * a, 2.0 * b, 0.5 * (a + b)]
+                    .into_iter()
+                    .min_by(|x, y| x.abs().total_cmp(&y.abs()))
+                    .unwrap();
+                prop_assert_eq!(Limiter::MonotonizedCentral.slope(a, b), mc);
+            }
+        }
+    }
+
+    /// The extremum cases exactly: equal and opposite differences (van Leer's
+    /// denominator is zero there), one difference zero, both zero.
+    #[test]
+    fn slopes_vanish_at_extrema() {
+        let cases: [(f64, f64); 6] = [
+            (1.0, -1.0),
+            (-3.0, 3.0),
+            (0.0, 2.0),
+            (2.0, 0.0),
+            (0.0, 0.0),
+            (-0.0, 1.0),
+        ];
+        for limiter in ALL {
+            for (a, b) in cases {
+                assert_eq!(
+                    limiter.slope(a, b).to_bits(),
+                    0.0f64.to_bits(),
+                    "{limiter:?} {a} {b}"
+                );
+            }
+        }
     }
 }

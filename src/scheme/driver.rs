@@ -39,9 +39,8 @@ pub struct Simulation<T: Real, M: Model<T>, R, X> {
     /// The local states of the step before the last, overwritten by the next step's
     /// (a fresh vector of a large grid would be mapped page by page again each step).
     retired: Vec<M::Local>,
-    /// Each cell's last relaxation, and last conversion to a local state.
+    /// Each cell's last relaxation.
     relaxed: Memo<M::State, M::State>,
-    converted: Memo<M::State, M::Local>,
     safety: Safety,
     recoveries: usize,
 }
@@ -100,7 +99,6 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>> Simulati
             line: LineSweep::default(),
             retired: Vec::new(),
             relaxed: Memo::default(),
-            converted: Memo::default(),
             safety: Safety::default(),
             recoveries: 0,
         };
@@ -208,29 +206,17 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>> Simulati
         Ok(restored.scene)
     }
 
+    /// The local states of `states` into `out`, or the first invalid cell.
+    fn validate_into(&self, states: &[M::State], time: T, out: &mut Vec<M::Local>) -> Result<()> {
+        validate(&self.model, states, out)
+            .map_err(|(i, e)| e.at_cell(&[i]).at_time(time.to_f64_lossy()).into())
+    }
+
     /// The local states of `states`, or the first invalid cell.
     fn validate(&self, states: &[M::State], time: T) -> Result<Vec<M::Local>> {
         let mut out = Vec::with_capacity(states.len());
-        validate(&self.model, states, None, &mut out)
-            .map_err(|(i, e)| e.at_cell(&[i]).at_time(time.to_f64_lossy()))?;
+        self.validate_into(states, time, &mut out)?;
         Ok(out)
-    }
-
-    /// [`Self::validate`] of the states after a step into `out`, through the memo of
-    /// conversions (`interior`: the local states before the step, whose first fills a
-    /// fresh memo).
-    fn validate_remembering(
-        &mut self,
-        states: &[M::State],
-        interior: &[M::Local],
-        time: T,
-        out: &mut Vec<M::Local>,
-    ) -> Result<()> {
-        let memo = self
-            .converted
-            .slices_mut(states.len(), unknown_state(), interior[0]);
-        validate(&self.model, states, Some(memo), out)
-            .map_err(|(i, e)| e.at_cell(&[i]).at_time(time.to_f64_lossy()).into())
     }
 
     fn time_step(&self, interior: &[M::Local], dt_max: T) -> Result<T> {
@@ -310,7 +296,7 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>> Simulati
         let mut locals = std::mem::take(&mut self.retired);
         let result = relaxed
             .map_err(|(i, e)| Error::from(e.at_cell(&[i]).at_time(t_new.to_f64_lossy())))
-            .and_then(|()| self.validate_remembering(&line.next, &interior, t_new, &mut locals));
+            .and_then(|()| self.validate_into(&line.next, t_new, &mut locals));
         match result {
             Ok(()) => {
                 std::mem::swap(&mut self.states, &mut line.next);

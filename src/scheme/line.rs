@@ -3,7 +3,7 @@
 //! ([`super::PlaneSimulation`]).
 
 use super::isa::widest;
-use super::memo::{MemoSlices, recall, recall_batch};
+use super::memo::{MemoSlices, recall};
 use super::{Boundary, Limiter, Reconstruction};
 use crate::model::{GhostFluid, Model, Vector};
 use crate::relax::Relaxation;
@@ -462,40 +462,50 @@ pub(crate) fn relax<T: Real, M: Model<T>, R, X: Relaxation<T, M>>(
     Ok(())
 }
 
-/// The local states of `states`, or the index of the first invalid one; through `memo`
-/// (the last inputs and results of these cells) when given.
+/// The local states of `states` into `out` (as long as `states`), all converted
+/// together by [`Model::local_of_state_at`] compiled for the widest instruction set
+/// ([`super::isa`]). On return `ok[i]` tells whether cell `i` has its local state (the
+/// others keep their entry); `at` is scratch.
+///
+/// Every cell is converted, changed or not: remembering each cell's last conversion (as
+/// [`relax_remembering`] does for the relaxations) cost more than the batched
+/// conversions it saved, since it copied the large local states through memory once
+/// more at every validation (`docs/performance.md`, change 26).
+#[inline(always)]
+pub(crate) fn convert_all<T: Real, M: Model<T>>(
+    model: &M,
+    states: &[M::State],
+    out: &mut [M::Local],
+    (at, ok): (&mut Vec<usize>, &mut Vec<bool>),
+) {
+    at.clear();
+    at.extend(0..states.len());
+    ok.clear();
+    ok.resize(states.len(), false);
+    widest(
+        #[inline(always)]
+        || model.local_of_state_at(states, at, out, ok),
+    );
+}
+
+/// The local states of `states` into `out`, or the index of the first invalid one.
 pub(crate) fn validate<T: Real, M: Model<T>>(
     model: &M,
     states: &[M::State],
-    memo: Option<MemoSlices<'_, M::State, M::Local>>,
     out: &mut Vec<M::Local>,
 ) -> Result<(), (usize, StateError)> {
     out.clear();
-    match memo {
-        Some((inputs, results)) => {
-            // The cells that changed are converted together (`Model::local_of_state_at`).
-            let (mut at, mut ok) = (Vec::new(), Vec::new());
-            widest(
-                #[inline(always)]
-                || {
-                    let memo = (&mut inputs[..], &mut results[..]);
-                    recall_batch(states, memo, (&mut at, &mut ok), |s, at, r, ok| {
-                        model.local_of_state_at(s, at, r, ok)
-                    })
-                },
-            );
-            if let Some(i) = ok.iter().position(|&good| !good) {
-                return Err((i, first_error(model, &states[i])));
-            }
-            out.extend_from_slice(&results[..states.len()]);
-        }
-        None => {
-            for (i, s) in states.iter().enumerate() {
-                out.push(model.local_of_state(s).map_err(|e| (i, e))?);
-            }
-        }
+    let Some(first) = states.first() else {
+        return Ok(());
+    };
+    let filler = model.local_of_state(first).map_err(|e| (0, e))?;
+    out.resize(states.len(), filler);
+    let (mut at, mut ok) = (Vec::new(), Vec::new());
+    convert_all(model, states, out, (&mut at, &mut ok));
+    match ok.iter().position(|&good| !good) {
+        Some(i) => Err((i, first_error(model, &states[i]))),
+        None => Ok(()),
     }
-    Ok(())
 }
 
 /// The error of the conversion of `state`, which a batched conversion rejected.

@@ -1,6 +1,5 @@
 //! Remembering each cell's last result of a deterministic per-cell function (the
-//! relaxations, the conversion to local states), so that undisturbed regions are not
-//! computed again.
+//! instantaneous relaxations), so that undisturbed regions are not computed again.
 //!
 //! A cell whose input is bit for bit its last input takes its last result: exactly the
 //! bits the function would compute, at the cost of a comparison. A memo never goes stale,
@@ -58,38 +57,6 @@ pub(crate) fn recall<'a, T: Real, S: Vector<T>, O: Copy, E>(
         *last_input = *input;
     }
     Ok(last_result)
-}
-
-/// [`recall`] for many cells at once: `results[i]` becomes the result for `inputs[i]`,
-/// the remembered one where `inputs[i]` is bit for bit `last_inputs[i]` (and not fresh),
-/// otherwise the one `compute` gives, remembered where it succeeds. `compute(inputs, at,
-/// results, ok)` converts the cells `at` together, as [`Model::local_of_state_at`]
-/// does: it sets `ok[i]` for each of them and writes `results[i]` only where it
-/// succeeds, so a failed cell keeps its remembered pair. On return `ok[i]` tells whether
-/// cell `i` has its result; `at` is scratch.
-///
-/// [`Model::local_of_state_at`]: crate::model::Model::local_of_state_at
-#[inline(always)]
-pub(crate) fn recall_batch<T: Real, S: Vector<T>, O>(
-    inputs: &[S],
-    (last_inputs, results): MemoSlices<'_, S, O>,
-    (at, ok): (&mut Vec<usize>, &mut Vec<bool>),
-    compute: impl FnOnce(&[S], &[usize], &mut [O], &mut [bool]),
-) {
-    at.clear();
-    ok.clear();
-    ok.resize(inputs.len(), true);
-    for (i, (input, last)) in inputs.iter().zip(last_inputs.iter()).enumerate() {
-        if !same_bits(input, last) || input[0].is_nan() {
-            at.push(i);
-        }
-    }
-    compute(inputs, at, results, ok);
-    for &i in at.iter() {
-        if ok[i] {
-            last_inputs[i] = inputs[i];
-        }
-    }
 }
 
 /// Whether two states are equal bit for bit (`==` would take `-0.0` for `0.0`, and the

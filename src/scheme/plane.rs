@@ -2,14 +2,12 @@
 //! grid line swept by the same 1D scheme as [`super::Simulation`].
 
 use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
 
 use rayon::prelude::*;
 
 use super::axisymmetric::{self, Geometry};
-use super::isa::widest;
-use super::line::{GHOSTS, LineSweep, Numerics, relax, relax_remembering};
-use super::memo::{Memo, MemoSlices, recall_batch, unknown_state};
+use super::line::{GHOSTS, LineSweep, Numerics, convert_all, relax, relax_remembering};
+use super::memo::{Memo, unknown_state};
 use super::{
     Boundary, Grid, Reconstruction, Safety, TimeStepping, check_cfl, check_periodic_pair,
     check_stop, checked_step, with_safety,
@@ -145,24 +143,6 @@ impl Axis {
     }
 }
 
-/// What [`PlaneSimulation`] remembers of each cell in one frame ([`super::memo`]): the
-/// last relaxation, and the last conversion to a local state (after either sweep in
-/// that frame).
-#[derive(Debug, Clone)]
-struct FrameMemos<S, L> {
-    relaxed: Memo<S, S>,
-    converted: Memo<S, L>,
-}
-
-impl<S, L> Default for FrameMemos<S, L> {
-    fn default() -> Self {
-        FrameMemos {
-            relaxed: Memo::default(),
-            converted: Memo::default(),
-        }
-    }
-}
-
 /// Grid-sized vectors of states and local states that a step needs for its
 /// intermediate results, handed back after it for the next step.
 ///
@@ -293,7 +273,7 @@ pub struct PlaneSimulation<T: Real, M: Model<T>, R, X> {
     buffers: Buffers<M::State, M::Local>,
     /// Each cell's last relaxation and conversion to a local state in each frame
     /// (indexed by [`Axis`]).
-    memos: [FrameMemos<M::State, M::Local>; 2],
+    memos: [Memo<M::State, M::State>; 2],
 }
 
 impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
@@ -856,7 +836,6 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
                 locals,
                 (dt, t_new),
                 (&mut out, &mut spare, &mut validated),
-                &mut memos.converted,
             ),
             Axis::Y => {
                 self.transform(&self.states, Axis::X, &mut input);
@@ -866,7 +845,6 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
                     locals,
                     (dt, t_new),
                     (&mut out, &mut spare, &mut validated),
-                    &mut memos.converted,
                 )
             }
         }
@@ -916,14 +894,12 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
             self.transform(&self.states, Axis::X, &mut frame_y);
             let y = self.validate(&frame_y, Axis::Y, self.time, &mut locals_y);
             self.agree(Axis::Y, y)?;
-            let [memos_x, memos_y] = &mut memos;
             self.two_sweeps(
                 Axis::X,
                 &self.states,
                 locals_x,
                 (dt, t_new),
                 (&mut xy, &mut spare, &mut validated),
-                &mut memos_y.converted,
             )?;
             self.two_sweeps(
                 Axis::Y,
@@ -931,7 +907,6 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
                 &locals_y,
                 (dt, t_new),
                 (&mut yx, &mut spare, &mut validated),
-                &mut memos_x.converted,
             )?;
             self.transform(&xy, Axis::Y, &mut frame_y);
             let half = T::lit(0.5);
@@ -963,8 +938,7 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
     /// Sweeps in the frame `first` then in the other one, from `input` (held in frame
     /// `first`, validated as `locals`); `out` receives the result in the other frame,
     /// not yet relaxed; `swept` is scratch, and so is `validated` (the first sweep's
-    /// validated states); the second sweep's conversions go through `converted`. The
-    /// step is `dt`, ending at `t_new`.
+    /// validated states). The step is `dt`, ending at `t_new`.
     fn two_sweeps(
         &self,
         first: Axis,
@@ -972,7 +946,6 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
         locals: &[M::Local],
         (dt, t_new): (T, T),
         (out, swept, validated): SweepBuffers<'_, M::State, M::Local>,
-        converted: &mut Memo<M::State, M::Local>,
     ) -> Result<()> {
         let second = first.other();
         // `sweep_lines` overwrites every cell of its output, so the buffers are only
@@ -980,7 +953,7 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
         swept.resize(input.len(), M::State::zeros());
         self.sweep_lines(first, input, locals, swept, dt);
         self.transform(swept, first, out);
-        let mid = self.validate_repairing(out, second, t_new, (converted, locals[0]), validated);
+        let mid = self.validate_repairing(out, second, t_new, &locals[0], validated);
         self.agree(second, mid)?;
         // The second sweep reads the first one's result from `swept` and writes `out`.
         std::mem::swap(swept, out);
@@ -990,23 +963,21 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
     }
 
     /// The relaxations with `dt` (the step ending at `t_new`) on every cell of `states`
-    /// (held in frame `axis`), then the validated states into `out`.
+    /// (held in frame `axis`), through `memo` (the frame's memo of relaxations), then the
+    /// validated states into `out` (`filler`: any valid local state).
     fn relax_and_validate(
         &self,
         states: &mut [M::State],
         axis: Axis,
         (dt, t_new): (T, T),
-        memos: &mut FrameMemos<M::State, M::Local>,
+        memo: &mut Memo<M::State, M::State>,
         filler: M::Local,
         out: &mut Vec<M::Local>,
     ) -> Result<()> {
         let (_, len) = self.lines(axis);
         let num = self.numerics();
         let failure = if self.relaxation.independent_of_dt() {
-            let (inputs, results) =
-                memos
-                    .relaxed
-                    .slices_mut(states.len(), unknown_state(), unknown_state());
+            let (inputs, results) = memo.slices_mut(states.len(), unknown_state(), unknown_state());
             states
                 .par_chunks_mut(len)
                 .zip(inputs.par_chunks_mut(len).zip(results.par_chunks_mut(len)))
@@ -1029,11 +1000,9 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
             None => Ok(()),
         };
         self.agree(axis, failure.map_err(Error::from))?;
-        let memo = memos
-            .converted
-            .slices_mut(states.len(), unknown_state(), filler);
-        let valid = self.convert_remembering(states, len, memo, &filler, out, |_, _| false);
-        let valid = valid
+        let valid = self
+            .convert(states, len, &filler, out)
+            .is_empty()
             .then_some(())
             .ok_or_else(|| self.first_error(states, axis, t_new));
         self.agree(axis, valid)
@@ -1199,89 +1168,64 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
     /// relaxations with a zero step first: the instantaneous ones (pressure
     /// equilibrium with the mixture EOS, the residual-solid reset, instantaneous
     /// plasticity) act, the finite-rate ones do not, and the total energy decides the
-    /// pressure. Admissible states are left alone.
-    ///
-    /// Conversions go through `memo` (`filler`: any valid local state, for a fresh memo);
-    /// the local states are written into `out`.
+    /// pressure. Admissible states are left alone. The local states are written into
+    /// `out` (`filler`: any valid local state).
     fn validate_repairing(
         &self,
         states: &mut [M::State],
         axis: Axis,
         time: T,
-        (memo, filler): (&mut Memo<M::State, M::Local>, M::Local),
+        filler: &M::Local,
         out: &mut Vec<M::Local>,
     ) -> Result<()> {
         let model = &self.model;
         let num = self.numerics();
         let (_, len) = self.lines(axis);
-        let memo = memo.slices_mut(states.len(), unknown_state(), filler);
-        let repair = |s: &mut M::State, o: &mut M::Local| {
-            let mut fixed = *s;
+        let failed = self.convert(states, len, filler, out);
+        let repaired = failed.into_iter().all(|i| {
+            let mut fixed = states[i];
             relax(&num, std::slice::from_mut(&mut fixed), T::zero())
                 .map_err(|(_, e)| e)
                 .and_then(|()| model.local_of_state(&fixed))
                 .map(|l| {
-                    *s = fixed;
-                    *o = l;
+                    states[i] = fixed;
+                    out[i] = l;
                 })
                 .is_ok()
-        };
-        let valid = self.convert_remembering(states, len, memo, &filler, out, repair);
-        valid
+        });
+        repaired
             .then_some(())
             .ok_or_else(|| self.first_error(states, axis, time))
     }
 
-    /// The local states of `states` into `out` (sized to them) through the memo
-    /// `(inputs, results)`, in parallel chunks of `chunk` cells (a line of the frame):
-    /// each chunk converts the cells that changed together ([`recall_batch`],
-    /// [`Model::local_of_state_at`], compiled for the widest instruction set). A cell
-    /// whose conversion fails goes to `repair`, which returns whether it repaired the
-    /// state and wrote its local state. Returns whether every cell has its local state.
-    fn convert_remembering(
+    /// The local states of `states` into `out` (resized to them; `filler` where a
+    /// conversion fails), in parallel chunks of `chunk` cells (a line of the frame), each
+    /// converted together ([`convert_all`]). Returns the cells whose conversion failed,
+    /// in order.
+    fn convert(
         &self,
-        states: &mut [M::State],
+        states: &[M::State],
         chunk: usize,
-        (inputs, results): MemoSlices<'_, M::State, M::Local>,
         filler: &M::Local,
         out: &mut Vec<M::Local>,
-        repair: impl Fn(&mut M::State, &mut M::Local) -> bool + Sync,
-    ) -> bool {
+    ) -> Vec<usize> {
         let model = &self.model;
+        out.clear();
         out.resize(states.len(), *filler);
-        let failed = AtomicBool::new(false);
-        let memo = inputs
-            .par_chunks_mut(chunk)
-            .zip(results.par_chunks_mut(chunk));
-        states
-            .par_chunks_mut(chunk)
-            .zip(memo)
-            .zip(out.par_chunks_mut(chunk))
-            .for_each_init(
+        out.par_chunks_mut(chunk)
+            .zip(states.par_chunks(chunk))
+            .enumerate()
+            .map_init(
                 || (Vec::new(), Vec::new()),
-                |scratch, ((s, (inputs, results)), o)| {
-                    widest(
-                        #[inline(always)]
-                        || {
-                            let memo = (&mut inputs[..], &mut results[..]);
-                            recall_batch(
-                                s,
-                                memo,
-                                (&mut scratch.0, &mut scratch.1),
-                                |s, at, r, ok| model.local_of_state_at(s, at, r, ok),
-                            );
-                        },
-                    );
-                    for (i, &good) in scratch.1.iter().enumerate() {
-                        if good {
-                            o[i] = results[i];
-                        } else if !repair(&mut s[i], &mut o[i]) {
-                            failed.store(true, Ordering::Relaxed);
-                        }
-                    }
+                |scratch, (k, (o, s))| {
+                    convert_all(model, s, o, (&mut scratch.0, &mut scratch.1));
+                    let first = k * chunk;
+                    let failed = scratch.1.iter().enumerate().filter(|(_, good)| !**good);
+                    failed.map(|(i, _)| first + i).collect::<Vec<_>>()
                 },
-            );
-        !failed.into_inner()
+            )
+            .flatten_iter()
+            .collect()
     }
 
     /// The local states of `states` (held in frame `axis`) into `out`, or the first
@@ -1293,7 +1237,6 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
         time: T,
         out: &mut Vec<M::Local>,
     ) -> Result<()> {
-        let model = &self.model;
         let error = || self.first_error(states, axis, time);
         let Some(first) = states.first() else {
             out.clear();
@@ -1301,11 +1244,10 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
         };
         // A valid local state to size `out` with (every entry is overwritten when all are
         // valid): the first cell's.
-        let filler = model.local_of_state(first).map_err(|_| error())?;
-        let valid = write_all(states.par_iter(), &filler, out, |s, o| {
-            model.local_of_state(s).map(|l| *o = l)
-        });
-        valid.then_some(()).ok_or_else(error)
+        let filler = self.model.local_of_state(first).map_err(|_| error())?;
+        let (_, len) = self.lines(axis);
+        let failed = self.convert(states, len, &filler, out);
+        failed.is_empty().then_some(()).ok_or_else(error)
     }
 
     /// The error of the first invalid cell in line order (deterministic whichever thread
@@ -1394,33 +1336,6 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>> TimeStep
     }
 }
 
-/// `write(item, &mut out[i])` for every item of `items`, in parallel, into `out` sized
-/// to their number (its allocation reused; `filler` fills new entries); whether every
-/// `write` succeeded (where one failed, its entry is left as it was).
-///
-/// Each result is written once, straight into its entry: passing a 256-byte local state
-/// on through `Result`s and `Option`s into a collect copied it three to four more times,
-/// about a tenth of the cost of an undisturbed cell (`docs/performance.md`, change 17).
-fn write_all<L, I, E>(
-    items: I,
-    filler: &L,
-    out: &mut Vec<L>,
-    write: impl Fn(I::Item, &mut L) -> Result<(), E> + Sync + Send,
-) -> bool
-where
-    L: Copy + Send + Sync,
-    I: IndexedParallelIterator,
-{
-    out.resize(items.len(), *filler);
-    let failed = AtomicBool::new(false);
-    items.zip(out.par_iter_mut()).for_each(|(item, o)| {
-        if write(item, o).is_err() {
-            failed.store(true, Ordering::Relaxed);
-        }
-    });
-    !failed.into_inner()
-}
-
 /// The failure every rank of `d` returns, or `result` if none failed: the error with
 /// the smallest `key` (then the lowest rank) of those the ranks found. Collective.
 fn agree_on<V>(d: &Decomposition, result: Result<V>, key: impl Fn(&Error) -> u64) -> Result<V> {
@@ -1468,4 +1383,90 @@ fn bytes_f64(bytes: &[u8]) -> Vec<f64> {
             f64::from_le_bytes(a)
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::SolidFluid;
+    use crate::relax::{ImpactRelaxations, impact_relaxations};
+    use crate::riemann::Hllc;
+    use crate::{Fluid, Solid, presets};
+    use nalgebra::SVector;
+
+    type Sim = PlaneSimulation<f64, SolidFluid, Hllc, ImpactRelaxations<f64>>;
+
+    /// Copper (the left half) in air at rest, 8 × 3 cells, the impact relaxations.
+    fn copper_in_air() -> Sim {
+        let cu: Solid = presets::copper(presets::COPPER_YIELD_IMPACT).unwrap();
+        let model = SolidFluid::new(cu, presets::air() as Fluid);
+        let (nx, ny) = (8, 3);
+        let grid = Grid2::new(
+            Grid::new(0.0, 8e-3, nx).unwrap(),
+            Grid::new(0.0, 3e-3, ny).unwrap(),
+        );
+        let states = (0..nx * ny)
+            .map(|c| {
+                let alpha = if c % nx < nx / 2 { 1.0 - 1e-4 } else { 1e-4 };
+                let w = SVector::from([
+                    alpha, 8900.0, 1.2, 10.0, -3.0, 1e5, 1e5, 1.0, 0.0, 0.0, 1.0, 1.0,
+                ]);
+                model.state(&model.local(&w).unwrap())
+            })
+            .collect();
+        let settings = PlaneSettings {
+            reconstruction: Reconstruction::FirstOrder,
+            cfl: 0.5,
+            boundaries: PlaneBoundaries::all(Boundary::Transmissive),
+            splitting: Splitting::Alternating,
+            threads: Some(1),
+            geometry: Geometry::Planar,
+        };
+        Sim::new(model, Hllc, impact_relaxations(), grid, settings, states).unwrap()
+    }
+
+    /// After the first sweep, a cell whose residual gas was predicted below its pressure
+    /// floor (a negative gas energy, so a negative air pressure) is repaired by the
+    /// instantaneous relaxations: it becomes admissible, keeps its mass, momentum and
+    /// total energy, and takes the local state of the repaired state; every other cell
+    /// is left alone and takes its own local state. A cell that no relaxation can
+    /// repair (a negative solid mass) is reported by its grid indices.
+    #[test]
+    fn inadmissible_cells_after_the_first_sweep_are_repaired_or_named() {
+        let sim = copper_in_air();
+        let model = sim.model();
+        let good = sim.states().to_vec();
+        let filler = model.local_of_state(&good[0]).unwrap();
+        let (bad, unrepairable) = (2 * 8 + 1, 8 + 2);
+        let mut states = good.clone();
+        states[bad][12] = -states[bad][12];
+        assert!(model.local_of_state(&states[bad]).is_err());
+        let mut out = Vec::new();
+        sim.validate_repairing(&mut states, Axis::X, 0.0, &filler, &mut out)
+            .unwrap();
+        assert_eq!(out.len(), good.len());
+        for (c, (s, l)) in states.iter().zip(&out).enumerate() {
+            assert_eq!(*l, model.local_of_state(s).unwrap(), "cell {c}");
+            if c != bad {
+                assert_eq!(*s, good[c], "cell {c}");
+            }
+        }
+        // Mass, momentum and total energy unchanged; the gas energy repaired.
+        for k in 0..5 {
+            assert_eq!(states[bad][k], good[bad][k], "component {k}");
+        }
+        assert!(states[bad][12] > 0.0);
+
+        let mut states = good.clone();
+        states[bad][12] = -states[bad][12];
+        states[unrepairable][0] = -1.0;
+        let e = sim
+            .validate_repairing(&mut states, Axis::X, 1e-6, &filler, &mut out)
+            .unwrap_err();
+        let Error::NonPhysicalState(e) = e else {
+            panic!("not a state error: {e}");
+        };
+        assert_eq!(e.cell, Some(vec![2, 1]));
+        assert_eq!(e.time, Some(1e-6));
+    }
 }

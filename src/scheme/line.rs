@@ -494,11 +494,13 @@ pub(crate) fn validate<T: Real, M: Model<T>>(
     states: &[M::State],
     out: &mut Vec<M::Local>,
 ) -> Result<(), (usize, StateError)> {
-    out.clear();
     let Some(first) = states.first() else {
+        out.clear();
         return Ok(());
     };
     let filler = model.local_of_state(first).map_err(|e| (0, e))?;
+    // Only resized: a recycled vector of the right length is not filled first, since
+    // every entry is overwritten unless the conversion fails (and then it is an error).
     out.resize(states.len(), filler);
     let (mut at, mut ok) = (Vec::new(), Vec::new());
     convert_all(model, states, out, (&mut at, &mut ok));

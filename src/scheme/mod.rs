@@ -206,8 +206,8 @@ impl Limiter {
     /// replaced by zero where `a b <= 0` (a select, where its value may be infinite or
     /// NaN, e.g. van Leer's at `a = -b`). In a sweep the sign of `a b` changes from
     /// component to component and cell to cell in no pattern a branch predictor could
-    /// learn, and once `self` is a constant (the sweep calls it for each limiter in its own loop) the loop over
-    /// the components compiles to vector instructions.
+    /// learn, and once `self` is a constant (the sweep calls it for each limiter in its
+    /// own loop) the loop over the components compiles to vector instructions.
     #[inline(always)]
     pub fn slope<T: Real>(self, a: T, b: T) -> T {
         let limited = match self {

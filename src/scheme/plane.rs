@@ -271,8 +271,7 @@ pub struct PlaneSimulation<T: Real, M: Model<T>, R, X> {
     recoveries: usize,
     /// Grid-sized work vectors, recycled from step to step.
     buffers: Buffers<M::State, M::Local>,
-    /// Each cell's last relaxation and conversion to a local state in each frame
-    /// (indexed by [`Axis`]).
+    /// Each cell's last relaxation in each frame (indexed by [`Axis`]).
     memos: [Memo<M::State, M::State>; 2],
 }
 
@@ -850,7 +849,7 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
         }
         .and_then(|()| {
             let v = &mut validated;
-            self.relax_and_validate(&mut out, second, (dt, t_new), &mut memos, locals[0], v)
+            self.relax_and_validate(&mut out, second, (dt, t_new), &mut memos, &locals[0], v)
         });
         if result.is_ok() {
             match second {
@@ -914,7 +913,14 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
                 .zip(frame_y.par_iter())
                 .for_each(|(b, a)| *b = (*a + *b) * half);
             let v = &mut validated;
-            self.relax_and_validate(&mut yx, Axis::X, (dt, t_new), &mut memos[0], locals_x[0], v)
+            self.relax_and_validate(
+                &mut yx,
+                Axis::X,
+                (dt, t_new),
+                &mut memos[0],
+                &locals_x[0],
+                v,
+            )
         })();
         self.memos = memos;
         for v in [frame_y, xy, spare] {
@@ -971,7 +977,7 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
         axis: Axis,
         (dt, t_new): (T, T),
         memo: &mut Memo<M::State, M::State>,
-        filler: M::Local,
+        filler: &M::Local,
         out: &mut Vec<M::Local>,
     ) -> Result<()> {
         let (_, len) = self.lines(axis);
@@ -1001,7 +1007,7 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
         };
         self.agree(axis, failure.map_err(Error::from))?;
         let valid = self
-            .convert(states, len, &filler, out)
+            .convert(states, len, filler, out)
             .is_empty()
             .then_some(())
             .ok_or_else(|| self.first_error(states, axis, t_new));
@@ -1198,10 +1204,11 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
             .ok_or_else(|| self.first_error(states, axis, time))
     }
 
-    /// The local states of `states` into `out` (resized to them; `filler` where a
-    /// conversion fails), in parallel chunks of `chunk` cells (a line of the frame), each
-    /// converted together ([`convert_all`]). Returns the cells whose conversion failed,
-    /// in order.
+    /// The local states of `states` into `out`, in parallel chunks of `chunk` cells (a
+    /// line of the frame), each converted together ([`convert_all`]). Returns the cells
+    /// whose conversion failed, in order; their entries are unspecified. `out` is only
+    /// resized (`filler` for new entries): a recycled vector of the right length is not
+    /// filled first, which at 700 × 300 cells would be 54 MB written per validation.
     fn convert(
         &self,
         states: &[M::State],
@@ -1210,7 +1217,6 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
         out: &mut Vec<M::Local>,
     ) -> Vec<usize> {
         let model = &self.model;
-        out.clear();
         out.resize(states.len(), *filler);
         out.par_chunks_mut(chunk)
             .zip(states.par_chunks(chunk))
@@ -1437,36 +1443,41 @@ mod tests {
         let model = sim.model();
         let good = sim.states().to_vec();
         let filler = model.local_of_state(&good[0]).unwrap();
-        let (bad, unrepairable) = (2 * 8 + 1, 8 + 2);
+        // Two cells, at (i, j) = (1, 2) and (2, 1) (`early` comes first in line order).
+        let (late, early) = (2 * 8 + 1, 8 + 2);
         let mut states = good.clone();
-        states[bad][12] = -states[bad][12];
-        assert!(model.local_of_state(&states[bad]).is_err());
+        states[late][12] = -states[late][12];
+        assert!(model.local_of_state(&states[late]).is_err());
         let mut out = Vec::new();
         sim.validate_repairing(&mut states, Axis::X, 0.0, &filler, &mut out)
             .unwrap();
         assert_eq!(out.len(), good.len());
         for (c, (s, l)) in states.iter().zip(&out).enumerate() {
             assert_eq!(*l, model.local_of_state(s).unwrap(), "cell {c}");
-            if c != bad {
+            if c != late {
                 assert_eq!(*s, good[c], "cell {c}");
             }
         }
         // Mass, momentum and total energy unchanged; the gas energy repaired.
         for k in 0..5 {
-            assert_eq!(states[bad][k], good[bad][k], "component {k}");
+            assert_eq!(states[late][k], good[late][k], "component {k}");
         }
-        assert!(states[bad][12] > 0.0);
+        assert!(states[late][12] > 0.0);
 
-        let mut states = good.clone();
-        states[bad][12] = -states[bad][12];
-        states[unrepairable][0] = -1.0;
-        let e = sim
-            .validate_repairing(&mut states, Axis::X, 1e-6, &filler, &mut out)
-            .unwrap_err();
-        let Error::NonPhysicalState(e) = e else {
-            panic!("not a state error: {e}");
-        };
-        assert_eq!(e.cell, Some(vec![2, 1]));
-        assert_eq!(e.time, Some(1e-6));
+        // Repairs go in cell order: the first cell no relaxation repairs is the one
+        // reported, before or after a repairable one.
+        for (repairable, unrepairable, cell) in [(late, early, [2, 1]), (early, late, [1, 2])] {
+            let mut states = good.clone();
+            states[repairable][12] = -states[repairable][12];
+            states[unrepairable][0] = -1.0;
+            let e = sim
+                .validate_repairing(&mut states, Axis::X, 1e-6, &filler, &mut out)
+                .unwrap_err();
+            let Error::NonPhysicalState(e) = e else {
+                panic!("not a state error: {e}");
+            };
+            assert_eq!(e.cell, Some(cell.to_vec()));
+            assert_eq!(e.time, Some(1e-6));
+        }
     }
 }

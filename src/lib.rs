@@ -54,6 +54,7 @@
 // `!(x > 0)` is how this crate rejects NaN along with non-positive values, on purpose.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+mod blocks;
 pub mod checkpoint;
 pub mod eos;
 pub mod error;

@@ -53,17 +53,7 @@ pub trait Real:
         if !(x.is_normal() && x > 0.0) {
             return self.cbrt();
         }
-        // Dividing the biased exponent (and mantissa bits) by 3 and re-biasing gives a
-        // first guess within a few per cent (Kahan's constant for 64-bit floats).
-        let guess = f64::from_bits(x.to_bits() / 3 + 0x2a9f_7893_782d_a1ce);
-        let two = Self::lit(2.0);
-        let mut y = Self::lit(guess);
-        for _ in 0..2 {
-            let y3 = y * y * y;
-            // The ratio first: `y (y^3 + 2x)` would leave the range near its ends.
-            y *= (y3 + two * self) / (two * y3 + self);
-        }
-        y - (y * y * y - self) / (Self::lit(3.0) * y * y)
+        cube_root_of_normal(self)
     }
 
     /// The reciprocal cube root, `x^(-1/3)`, within 2 ulp of `1/cbrt` (`tests/real.rs`, 2e6
@@ -125,7 +115,26 @@ pub(crate) fn inverse_cube_root_of_normal<T: Real>(x: T) -> T {
     r
 }
 
-/// Whether `x` is positive and normal: the inputs of [`inverse_cube_root_of_normal`].
+/// [`Real::cube_root`] of a positive normal `x`: the bit-level guess, the two Halley
+/// steps and the last Newton correction, without a branch. Any other input gives a
+/// meaningless number (never a panic); [`is_positive_normal`] tells which.
+#[inline(always)]
+pub(crate) fn cube_root_of_normal<T: Real>(x: T) -> T {
+    // Dividing the biased exponent (and mantissa bits) by 3 and re-biasing gives a
+    // first guess within a few per cent (Kahan's constant for 64-bit floats).
+    let guess = f64::from_bits(x.to_f64_lossy().to_bits() / 3 + 0x2a9f_7893_782d_a1ce);
+    let two = T::lit(2.0);
+    let mut y = T::lit(guess);
+    for _ in 0..2 {
+        let y3 = y * y * y;
+        // The ratio first: `y (y^3 + 2x)` would leave the range near its ends.
+        y *= (y3 + two * x) / (two * y3 + x);
+    }
+    y - (y * y * y - x) / (T::lit(3.0) * y * y)
+}
+
+/// Whether `x` is positive and normal: the inputs of [`inverse_cube_root_of_normal`]
+/// and [`cube_root_of_normal`].
 #[inline(always)]
 pub(crate) fn is_positive_normal<T: Real>(x: T) -> bool {
     let x = x.to_f64_lossy();

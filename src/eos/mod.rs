@@ -108,7 +108,8 @@ pub trait HydroEos<T: Real>: Copy + Debug + PartialEq + Send + Sync + 'static {
     /// Whether `(rho, p)` is an admissible state (see the trait doc).
     #[inline]
     fn is_admissible(&self, rho: T, p: T) -> bool {
-        rho > T::zero() && p > self.pressure_floor(rho) && all_finite([rho, p])
+        // `&`, not `&&`: no branches, for the vectorized loops that call it.
+        (rho > T::zero()) & (p > self.pressure_floor(rho)) & all_finite([rho, p])
     }
 
     /// Checked [`HydroEos::pressure`]: rejects a non-positive or non-finite density, a

@@ -152,6 +152,47 @@ pub fn equilibrate_two_stiffened_gases<T: Real>(
     pressures: &[T; 2],
 ) -> Result<Equilibrium<T, 2>> {
     validate(phases, pressures)?;
+    let (p, disc, real) = closed_form_root(phases, pressures);
+    if !real {
+        return Err(StateError::new(
+            "pressure-equilibrium discriminant",
+            disc.to_f64_lossy(),
+            "negative: the phase pressures are not admissible",
+        )
+        .into());
+    }
+    finish(phases, pressures, p, 0)
+}
+
+/// The arithmetic of [`equilibrate_two_stiffened_gases`] without branches, for the
+/// batched relaxations: its equilibrium, and whether it succeeds (where it does not, the
+/// equilibrium is meaningless and the function itself names the failure).
+#[inline(always)]
+pub(crate) fn equilibrate_two_stiffened_gases_test<T: Real>(
+    phases: &[Phase<T, StiffenedGas<T>>; 2],
+    pressures: &[T; 2],
+) -> (Equilibrium<T, 2>, bool) {
+    let valid = validity_test(phases, pressures);
+    let (p, _, real) = closed_form_root(phases, pressures);
+    let admissible = admissible_at(phases, p);
+    let (alpha, density) = relaxed_fractions(phases, pressures, p);
+    let eq = Equilibrium {
+        pressure: p,
+        alpha,
+        density,
+        iterations: 0,
+    };
+    (eq, valid & real & admissible)
+}
+
+/// The root of (56) for two stiffened gases by the closed form of
+/// [`equilibrate_two_stiffened_gases`], the discriminant, and whether the discriminant
+/// is non-negative to round-off (else the root is meaningless). Without branches.
+#[inline(always)]
+fn closed_form_root<T: Real>(
+    phases: &[Phase<T, StiffenedGas<T>>; 2],
+    pressures: &[T; 2],
+) -> (T, T, bool) {
     let [s, g] = phases;
     // Shift by the smaller p_inf: x = p + shift is the distance to the binding pole, so a
     // root near it (a phase close to its tension limit) is not lost to cancellation.
@@ -165,14 +206,7 @@ pub fn equilibrate_two_stiffened_gases<T: Real>(
     let disc = b * b - T::lit(4.0) * a * c;
     // The discriminant is non-negative in exact arithmetic (q <= 0 at a pole, A > 0);
     // allow only round-off below zero.
-    if disc < -T::lit(16.0) * T::epsilon() * b * b {
-        return Err(StateError::new(
-            "pressure-equilibrium discriminant",
-            disc.to_f64_lossy(),
-            "negative: the phase pressures are not admissible",
-        )
-        .into());
-    }
+    let real = disc >= -T::lit(16.0) * T::epsilon() * b * b;
     let root = disc.max(T::zero()).sqrt();
     let t = -T::lit(0.5) * (b + b.signum() * root);
     let x = if t == T::zero() {
@@ -198,13 +232,13 @@ pub fn equilibrate_two_stiffened_gases<T: Real>(
         (f + ak * (pk - p) / q, df - ak * (pk + pik) / (q * q))
     });
     let polished = p - f / df;
-    let admissible = |q: T| q + s.eos.p_inf() > T::zero() && q + g.eos.p_inf() > T::zero();
-    let p = if polished.is_finite() && admissible(polished) {
+    let admissible = |q: T| (q + s.eos.p_inf() > T::zero()) & (q + g.eos.p_inf() > T::zero());
+    let p = if polished.is_finite() & admissible(polished) {
         polished
     } else {
         p
     };
-    finish(phases, pressures, p, 0)
+    (p, disc, real)
 }
 
 /// Relaxed volume fractions and densities at pressure `p`, renormalised to sum to 1.
@@ -218,10 +252,11 @@ fn finish<T: Real, E: HydroEos<T>, const N: usize>(
     p: T,
     iterations: usize,
 ) -> Result<Equilibrium<T, N>> {
-    if let Some(k) = phases
-        .iter()
-        .position(|ph| !ph.eos.is_admissible(ph.density, p))
-    {
+    if !admissible_at(phases, p) {
+        let k = phases
+            .iter()
+            .position(|ph| !ph.eos.is_admissible(ph.density, p))
+            .unwrap_or_default();
         return Err(StateError::new(
             format!("equilibrium pressure (phase {k})"),
             p.to_f64_lossy(),
@@ -229,6 +264,31 @@ fn finish<T: Real, E: HydroEos<T>, const N: usize>(
         )
         .into());
     }
+    let (alpha, density) = relaxed_fractions(phases, pressures, p);
+    Ok(Equilibrium {
+        pressure: p,
+        alpha,
+        density,
+        iterations,
+    })
+}
+
+/// Whether `p` is admissible in every phase (the test of [`finish`]).
+#[inline(always)]
+fn admissible_at<T: Real, E: HydroEos<T>, const N: usize>(phases: &[Phase<T, E>; N], p: T) -> bool {
+    phases
+        .iter()
+        .fold(true, |ok, ph| ok & ph.eos.is_admissible(ph.density, p))
+}
+
+/// The arithmetic of [`finish`]: the relaxed volume fractions, renormalised, and
+/// densities at pressure `p`.
+#[inline(always)]
+fn relaxed_fractions<T: Real, E: HydroEos<T>, const N: usize>(
+    phases: &[Phase<T, E>; N],
+    pressures: &[T; N],
+    p: T,
+) -> ([T; N], [T; N]) {
     let mut alpha = [T::zero(); N];
     let mut sum = T::zero();
     for (k, (ph, &pi)) in phases.iter().zip(pressures).enumerate() {
@@ -242,28 +302,36 @@ fn finish<T: Real, E: HydroEos<T>, const N: usize>(
         alpha[k] /= sum;
         density[k] = mass / alpha[k];
     }
-    Ok(Equilibrium {
-        pressure: p,
-        alpha,
-        density,
-        iterations,
-    })
+    (alpha, density)
 }
 
-fn validate<T: Real, E: HydroEos<T>>(phases: &[Phase<T, E>], pressures: &[T]) -> Result<()> {
-    // One pass of comparisons first (`is_admissible` includes the finite density and
-    // pressure); only a cell that fails it goes through the named checks below.
+/// The one-pass test of [`validate`]: whether the phases pass all of its checks
+/// (`is_admissible` includes the finite density and pressure).
+#[inline(always)]
+fn validity_test<T: Real, E: HydroEos<T>>(phases: &[Phase<T, E>], pressures: &[T]) -> bool {
     let mut sum = T::zero();
     let mut admissible = true;
     for (ph, &p) in phases.iter().zip(pressures) {
         admissible &=
-            ph.alpha > T::zero() && ph.alpha <= T::one() && ph.eos.is_admissible(ph.density, p);
+            (ph.alpha > T::zero()) & (ph.alpha <= T::one()) & ph.eos.is_admissible(ph.density, p);
         sum += ph.alpha;
     }
-    let tolerance = T::lit(4.0 * phases.len() as f64) * T::epsilon();
-    if admissible && (sum - T::one()).abs() <= tolerance {
+    admissible & ((sum - T::one()).abs() <= volume_fraction_tolerance(phases.len()))
+}
+
+/// How far from 1 the volume fractions of `n` phases may sum: `4 n eps`.
+#[inline(always)]
+fn volume_fraction_tolerance<T: Real>(n: usize) -> T {
+    T::lit(4.0 * n as f64) * T::epsilon()
+}
+
+fn validate<T: Real, E: HydroEos<T>>(phases: &[Phase<T, E>], pressures: &[T]) -> Result<()> {
+    // The one-pass test first; only a cell that fails it goes through the named checks
+    // below.
+    if validity_test(phases, pressures) {
         return Ok(());
     }
+    let tolerance = volume_fraction_tolerance(phases.len());
     let mut sum = T::zero();
     for (k, (ph, &p)) in phases.iter().zip(pressures).enumerate() {
         if !(ph.alpha.is_finite() && ph.alpha > T::zero() && ph.alpha <= T::one()) {

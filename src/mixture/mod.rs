@@ -13,6 +13,7 @@
 
 mod equilibrium;
 
+pub(crate) use equilibrium::equilibrate_two_stiffened_gases_test;
 pub use equilibrium::{Equilibrium, equilibrate, equilibrate_two_stiffened_gases};
 
 use crate::Real;

@@ -35,6 +35,8 @@ mod two_fluid;
 
 pub use euler::Euler;
 pub use euler::EulerLocal;
+#[cfg(test)]
+pub(crate) use solid_fluid::varied_states;
 pub use solid_fluid::{Sliding, SolidFluid, SolidFluidLocal};
 pub use two_fluid::{TwoFluid, TwoFluidLocal};
 

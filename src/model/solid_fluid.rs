@@ -2,6 +2,10 @@
 
 mod batch;
 
+/// Stored states of every kind the batched kernels meet, for the tests of other modules.
+#[cfg(test)]
+pub(crate) use batch::tests::states as varied_states;
+
 use super::phase::{
     check_finite, check_fraction, check_positive, fluid_jump, phase_pressure, star_energy,
     two_phase_axisymmetric_source, two_phase_momenta, two_phase_with_tangential_velocity,
@@ -166,7 +170,7 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> SolidFluid<T, E, S> {
     /// (pressures 0) and whether they pass its one-pass test. The batched conversions
     /// ([`batch`]) run it for many cells in one loop.
     #[inline(always)]
-    fn unpressured_test(s: &SVector<T, 13>) -> (SVector<T, 12>, bool) {
+    pub(crate) fn unpressured_test(s: &SVector<T, 13>) -> (SVector<T, 12>, bool) {
         let a_s = s[5];
         let (rs, rg) = (s[0] / a_s, s[1] / (T::one() - a_s));
         let rho = s[0] + s[1];

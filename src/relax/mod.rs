@@ -52,6 +52,25 @@ pub trait Relaxation<T: Real, M: Model<T>>: Clone + std::fmt::Debug + Send + Syn
     /// keeps its own copy of the last good state).
     fn relax(&self, model: &M, state: &mut M::State, dt: T) -> Result<(), StateError>;
 
+    /// Relaxes the states of `states` named by `at` (distinct indices), as
+    /// [`Relaxation::relax`] on each in the order of `at`; the error names the index of
+    /// the first state that fails, and the states after it in `at` may be left
+    /// unrelaxed. The default calls `relax` cell by cell. An operator overrides it with a
+    /// batched kernel where one pays ([`PressureRelaxation`], [`ResidualSolidReset`] on
+    /// [`crate::model::SolidFluid`]): the drivers call it for each line of cells, compiled
+    /// for the widest instruction set (`scheme::isa`), so it must be inlined into its
+    /// caller to be vectorized.
+    #[inline(always)]
+    fn relax_at(
+        &self,
+        model: &M,
+        states: &mut [M::State],
+        at: &[usize],
+        dt: T,
+    ) -> Result<(), (usize, StateError)> {
+        relax_each(self, model, states, at, dt)
+    }
+
     /// Whether [`Relaxation::relax`] is a function of the state alone, not of `dt`
     /// (default: false). The drivers then remember each cell's last input and result and
     /// give a cell whose input is bit for bit the last one the last result, which is what
@@ -63,9 +82,37 @@ pub trait Relaxation<T: Real, M: Model<T>>: Clone + std::fmt::Debug + Send + Syn
     }
 }
 
+/// [`Relaxation::relax_at`] cell by cell: `relax` on each state of `at` in turn.
+#[inline(always)]
+pub(crate) fn relax_each<T: Real, M: Model<T>, X: Relaxation<T, M>>(
+    relaxation: &X,
+    model: &M,
+    states: &mut [M::State],
+    at: &[usize],
+    dt: T,
+) -> Result<(), (usize, StateError)> {
+    for &i in at {
+        relaxation
+            .relax(model, &mut states[i], dt)
+            .map_err(|e| (i, e))?;
+    }
+    Ok(())
+}
+
 impl<T: Real, M: Model<T>> Relaxation<T, M> for () {
     #[inline]
     fn relax(&self, _model: &M, _state: &mut M::State, _dt: T) -> Result<(), StateError> {
+        Ok(())
+    }
+
+    #[inline(always)]
+    fn relax_at(
+        &self,
+        _model: &M,
+        _states: &mut [M::State],
+        _at: &[usize],
+        _dt: T,
+    ) -> Result<(), (usize, StateError)> {
         Ok(())
     }
 
@@ -81,7 +128,187 @@ impl<T: Real, M: Model<T>, A: Relaxation<T, M>, B: Relaxation<T, M>> Relaxation<
         self.1.relax(model, state, dt)
     }
 
+    /// `a` on all the cells, then `b`: the same per cell as `a` then `b` on each cell in
+    /// turn. Where `a` fails at a cell, `b` still relaxes the cells before it, so that
+    /// the error is that of the first cell where either fails, as cell by cell.
+    #[inline(always)]
+    fn relax_at(
+        &self,
+        model: &M,
+        states: &mut [M::State],
+        at: &[usize],
+        dt: T,
+    ) -> Result<(), (usize, StateError)> {
+        if let Err((i, e)) = self.0.relax_at(model, states, at, dt) {
+            let before = at.iter().position(|&k| k == i).unwrap_or(at.len());
+            self.1.relax_at(model, states, &at[..before], dt)?;
+            return Err((i, e));
+        }
+        self.1.relax_at(model, states, at, dt)
+    }
+
     fn independent_of_dt(&self) -> bool {
         self.0.independent_of_dt() && self.1.independent_of_dt()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::{Euler, SolidFluid, varied_states};
+    use crate::scheme::isa::widest;
+    use crate::{Solid, presets};
+    use nalgebra::SVector;
+
+    /// The outcome of `relax` on each cell of `at` of `states`, in turn: the relaxed
+    /// states, and the first failure (its cell and message).
+    fn cell_by_cell<M: Model<f64>, X: Relaxation<f64, M>>(
+        x: &X,
+        model: &M,
+        states: &[M::State],
+        at: &[usize],
+    ) -> (Vec<M::State>, Option<(usize, String)>) {
+        let mut out = states.to_vec();
+        for &i in at {
+            if let Err(e) = x.relax(model, &mut out[i], 1e-9) {
+                return (out, Some((i, e.to_string())));
+            }
+        }
+        (out, None)
+    }
+
+    /// `relax_at` on `at`, on AVX2 (as the drivers call it) or on baseline code.
+    fn batched<M: Model<f64>, X: Relaxation<f64, M>>(
+        x: &X,
+        model: &M,
+        states: &[M::State],
+        at: &[usize],
+        avx2: bool,
+    ) -> (Vec<M::State>, Option<(usize, String)>) {
+        let mut out = states.to_vec();
+        let mut go = || x.relax_at(model, &mut out, at, 1e-9);
+        let outcome = if avx2 { widest(&mut go) } else { go() };
+        (out, outcome.err().map(|(i, e)| (i, e.to_string())))
+    }
+
+    fn bits(s: &SVector<f64, 13>) -> [u64; 13] {
+        s.data.0[0].map(f64::to_bits)
+    }
+
+    /// Each batched relaxation of the solid–fluid model gives, cell by cell, the bits
+    /// and the failures of `relax`: on states of every kind (pure and residual phases,
+    /// strained, out of pressure equilibrium, inadmissible, with a subnormal `det G`),
+    /// in an order that is not the cells' and on more cells than a block.
+    #[test]
+    fn batched_relaxations_give_the_scalar_bits() {
+        let cu: Solid = presets::copper(presets::COPPER_YIELD_IMPACT).unwrap();
+        let model = SolidFluid::new(cu, presets::air());
+        let states = varied_states(&model);
+        let at: Vec<usize> = (0..states.len()).rev().filter(|i| i % 2 == 0).collect();
+        // `fails`: whether `x` rejects some of the states (the reset accepts any).
+        fn check<X: Relaxation<f64, SolidFluid>>(
+            x: &X,
+            model: &SolidFluid,
+            states: &[SVector<f64, 13>],
+            at: &[usize],
+            fails: bool,
+        ) {
+            // The cells `relax` relaxes, all together, then all of them: the first
+            // failure in the order of `at`, and the cells before it relaxed alike.
+            let good: Vec<usize> = at
+                .iter()
+                .copied()
+                .filter(|&i| x.relax(model, &mut states[i].clone(), 1e-9).is_ok())
+                .collect();
+            let rejected = at.len() - good.len();
+            assert!(
+                good.len() > 30 && (rejected > 10) == fails,
+                "{x:?}: {rejected}"
+            );
+            let (reference, none) = cell_by_cell(x, model, states, &good);
+            assert!(none.is_none());
+            let (with_failure, failure) = cell_by_cell(x, model, states, at);
+            let failed = failure.as_ref().map_or(usize::MAX, |f| f.0);
+            let before = &at[..at.iter().position(|&i| i == failed).unwrap_or(at.len())];
+            for avx2 in [true, false] {
+                let (relaxed, none) = batched(x, model, states, &good, avx2);
+                assert_eq!(none, None);
+                for i in 0..states.len() {
+                    assert_eq!(bits(&relaxed[i]), bits(&reference[i]), "{x:?}, cell {i}");
+                }
+                let (relaxed, first) = batched(x, model, states, at, avx2);
+                assert_eq!(first, failure, "{x:?}");
+                for &i in before {
+                    assert_eq!(bits(&relaxed[i]), bits(&with_failure[i]), "{x:?}, cell {i}");
+                }
+            }
+        }
+        // The impact scenes' reset, and one that also resets the mixed cells.
+        for alpha_max in [0.01, 0.6] {
+            check(
+                &ResidualSolidReset { alpha_max },
+                &model,
+                &states,
+                &at,
+                false,
+            );
+        }
+        check(&PressureRelaxation::default(), &model, &states, &at, true);
+        check(&impact_relaxations(), &model, &states, &at, true);
+        // Newton's method has no batched path: the same through `relax_each`.
+        let newton = PressureRelaxation {
+            method: EquilibriumMethod::Newton,
+        };
+        check(&newton, &model, &states, &at, true);
+        // The relaxations acted: cobases reset, volume fractions moved.
+        let x = impact_relaxations();
+        let good: Vec<usize> = (0..states.len())
+            .filter(|&i| x.relax(&model, &mut states[i].clone(), 1e-9).is_ok())
+            .collect();
+        let (relaxed, _) = batched(&x, &model, &states, &good, true);
+        let reset = good
+            .iter()
+            .filter(|&&i| relaxed[i][7] == 0.0 && states[i][7] != 0.0);
+        let moved = good.iter().filter(|&&i| relaxed[i][5] != states[i][5]);
+        assert!(reset.count() > 20 && moved.count() > 60);
+    }
+
+    /// A relaxation of the Euler model that fails at the cells whose density is `bad`.
+    #[derive(Debug, Clone)]
+    struct FailsAt(f64);
+
+    type Gas = Euler<crate::StiffenedGas<f64>>;
+
+    impl Relaxation<f64, Gas> for FailsAt {
+        fn relax(&self, _: &Gas, s: &mut SVector<f64, 4>, _: f64) -> Result<(), StateError> {
+            if s[0] == self.0 {
+                return Err(StateError::new("density", s[0], "marked"));
+            }
+            s[3] += 1.0;
+            Ok(())
+        }
+    }
+
+    /// A pair applies its operators one after the other on all the cells, yet fails where
+    /// cell-by-cell application fails first: here the second operator, at a cell before
+    /// the first operator's failure.
+    #[test]
+    fn a_pair_fails_at_the_first_cell_either_operator_fails() {
+        let model = Euler::new(*presets::air().eos());
+        let states: Vec<SVector<f64, 4>> = (0..8)
+            .map(|i| SVector::from([1.0 + i as f64, 0.0, 0.0, 1.0]))
+            .collect();
+        let at: Vec<usize> = (0..8).collect();
+        let pair = (FailsAt(6.0), FailsAt(4.0));
+        let (expected, failure) = cell_by_cell(&pair, &model, &states, &at);
+        assert_eq!(failure.as_ref().map(|f| f.0), Some(3));
+        let (relaxed, first) = batched(&pair, &model, &states, &at, false);
+        assert_eq!(first, failure);
+        assert_eq!(relaxed[..3], expected[..3]);
+        // Without the second operator's failure, the first one's.
+        let pair = (FailsAt(6.0), FailsAt(0.5));
+        let (_, failure) = cell_by_cell(&pair, &model, &states, &at);
+        assert_eq!(failure.as_ref().map(|f| f.0), Some(5));
+        assert_eq!(batched(&pair, &model, &states, &at, false).1, failure);
     }
 }

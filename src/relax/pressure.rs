@@ -1,14 +1,17 @@
 //! Stiff pressure relaxation with the mixture-EOS reinitialisation (paper §5.4; model
 //! spec §6).
 
-use super::Relaxation;
+use super::{Relaxation, relax_each};
+use crate::blocks::in_blocks;
 use crate::eos::{HydroEos, StiffenedGas};
 use crate::mixture::{
-    Equilibrium, Phase, equilibrate, equilibrate_two_stiffened_gases, mixture_pressure,
+    Equilibrium, Phase, equilibrate, equilibrate_two_stiffened_gases,
+    equilibrate_two_stiffened_gases_test, mixture_pressure,
 };
 use crate::model::{Model, SolidFluid, TwoFluid, check_fraction, check_positive};
 use crate::shear::ShearEnergy;
 use crate::{Error, Real, StateError};
+use nalgebra::SVector;
 
 /// How the equilibrium pressure (56) is found.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -92,29 +95,18 @@ fn relax_two_phases<T: Real>(
     predicted: [T; 2],
     rho_e_hydro: T,
 ) -> Result<(T, [T; 2]), StateError> {
-    let alphas = [alpha, T::one() - alpha];
-    let phases = [0, 1].map(|k| Phase {
-        eos: eos[k],
-        alpha: alphas[k],
-        density: mass[k] / alphas[k],
-    });
+    let phases = phases_at(eos, mass, alpha);
     let admissible = (0..2).all(|k| eos[k].is_admissible(phases[k].density, predicted[k]));
-    let pressure_of = |cell: &[Phase<T, StiffenedGas<T>>; 2]| {
+    let pressure_of = |cell: &TwoPhases<T>| {
         let p = mixture_pressure(cell, rho_e_hydro);
-        cell.iter()
-            .all(|ph| ph.eos.is_admissible(ph.density, p))
-            .then_some(p)
+        admissible_at(cell, p).then_some(p)
     };
     let mut relaxed = phases;
     let mut p = None;
     let mut p_f = None;
     if admissible {
         let eq = method.equilibrium(&phases, &predicted)?;
-        relaxed = [0, 1].map(|k| Phase {
-            eos: eos[k],
-            alpha: eq.alpha[k],
-            density: eq.density[k],
-        });
+        relaxed = relaxed_phases(eos, &eq);
         p = pressure_of(&relaxed);
         p_f = Some(eq.pressure);
     }
@@ -148,14 +140,68 @@ fn relax_two_phases<T: Real>(
             "the mixture EOS (57) gives a pressure below a phase's floor",
         ));
     };
-    Ok((
-        relaxed[0].alpha,
-        relaxed.map(|ph| ph.alpha * ph.density * ph.eos.internal_energy(ph.density, p)),
-    ))
+    Ok((relaxed[0].alpha, energies_at(&relaxed, p)))
+}
+
+/// What [`relax_two_phases`] returns on its common path with the closed-form method,
+/// computed without branches: the predicted pressures admissible, (56) solved, the
+/// mixture pressure (57) admissible at the relaxed volume fractions. Also whether the
+/// cell is on that path; where it is not, the result is meaningless and
+/// `relax_two_phases` must decide.
+#[inline(always)]
+fn relax_two_phases_directly<T: Real>(
+    eos: [StiffenedGas<T>; 2],
+    alpha: T,
+    mass: [T; 2],
+    predicted: [T; 2],
+    rho_e_hydro: T,
+) -> ((T, [T; 2]), bool) {
+    let phases = phases_at(eos, mass, alpha);
+    let admissible = eos[0].is_admissible(phases[0].density, predicted[0])
+        & eos[1].is_admissible(phases[1].density, predicted[1]);
+    let (eq, solved) = equilibrate_two_stiffened_gases_test(&phases, &predicted);
+    let relaxed = relaxed_phases(eos, &eq);
+    let p = mixture_pressure(&relaxed, rho_e_hydro);
+    let result = (relaxed[0].alpha, energies_at(&relaxed, p));
+    (result, admissible & solved & admissible_at(&relaxed, p))
 }
 
 /// The two phases of a cell.
 type TwoPhases<T> = [Phase<T, StiffenedGas<T>>; 2];
+
+/// The phases of partial densities `mass` at volume fraction `alpha` of the first.
+#[inline(always)]
+fn phases_at<T: Real>(eos: [StiffenedGas<T>; 2], mass: [T; 2], alpha: T) -> TwoPhases<T> {
+    let alphas = [alpha, T::one() - alpha];
+    [0, 1].map(|k| Phase {
+        eos: eos[k],
+        alpha: alphas[k],
+        density: mass[k] / alphas[k],
+    })
+}
+
+/// The phases of an equilibrium.
+#[inline(always)]
+fn relaxed_phases<T: Real>(eos: [StiffenedGas<T>; 2], eq: &Equilibrium<T, 2>) -> TwoPhases<T> {
+    [0, 1].map(|k| Phase {
+        eos: eos[k],
+        alpha: eq.alpha[k],
+        density: eq.density[k],
+    })
+}
+
+/// Whether both phases admit pressure `p`.
+#[inline(always)]
+fn admissible_at<T: Real>(phases: &TwoPhases<T>, p: T) -> bool {
+    phases[0].eos.is_admissible(phases[0].density, p)
+        & phases[1].eos.is_admissible(phases[1].density, p)
+}
+
+/// The phases' energies per unit volume, `alpha_k rho_k e_k(rho_k, p)`.
+#[inline(always)]
+fn energies_at<T: Real>(phases: &TwoPhases<T>, p: T) -> [T; 2] {
+    phases.map(|ph| ph.alpha * ph.density * ph.eos.internal_energy(ph.density, p))
+}
 
 /// The phases at the volume fractions for which the mixture EOS (57) gives `pressure`
 /// (linear in `alpha_1` for stiffened gases, whose `rho e = (p + gamma p_inf)/(gamma -
@@ -175,16 +221,8 @@ fn cavity<T: Real>(
     if !(alpha > T::zero() && alpha < T::one()) {
         return None;
     }
-    let alphas = [alpha, T::one() - alpha];
-    let phases = [0, 1].map(|k| Phase {
-        eos: eos[k],
-        alpha: alphas[k],
-        density: mass[k] / alphas[k],
-    });
-    phases
-        .iter()
-        .all(|ph| ph.eos.is_admissible(ph.density, pressure))
-        .then_some((phases, pressure))
+    let phases = phases_at(eos, mass, alpha);
+    admissible_at(&phases, pressure).then_some((phases, pressure))
 }
 
 impl<T: Real, S: ShearEnergy<T>> Relaxation<T, SolidFluid<T, StiffenedGas<T>, S>>
@@ -199,36 +237,104 @@ impl<T: Real, S: ShearEnergy<T>> Relaxation<T, SolidFluid<T, StiffenedGas<T>, S>
         // The checks of the model's own conversion (volume fraction, partial densities,
         // velocity, det E), which also gives the phase densities.
         let w = SolidFluid::<T, StiffenedGas<T>, S>::unpressured_prim(s)?;
-        let (rs, rg) = (w[1], w[2]);
         let ee = model
             .solid()
             .shear()
             .plane_specific_energy(&SolidFluid::<T, StiffenedGas<T>, S>::finger_of_state(s));
-        let eos = [*model.solid().eos(), *model.fluid().eos()];
-        let predicted = [
-            eos[0].pressure(rs, s[11] / s[0] - ee),
-            eos[1].pressure(rg, s[12] / s[1]),
-        ];
-        let rho = s[0] + s[1];
-        let kinetic = T::lit(0.5) * (s[2] * s[2] + s[3] * s[3]) / rho;
-        let (alpha, [es, eg]) = relax_two_phases(
-            self,
-            eos,
-            s[5],
-            [s[0], s[1]],
-            predicted,
-            s[4] - kinetic - s[0] * ee,
-        )?;
-        s[5] = alpha;
-        s[11] = es + s[0] * ee;
-        s[12] = eg;
+        let (eos, predicted, rho_e_hydro) = solid_fluid_inputs(model, s, &w, ee);
+        let relaxed = relax_two_phases(self, eos, s[5], [s[0], s[1]], predicted, rho_e_hydro)?;
+        set_solid_fluid(s, ee, relaxed);
         Ok(())
+    }
+
+    /// With the closed-form method, the cells in blocks of 32, transposed into columns:
+    /// the common path of `relax` (an admissible state, the shear energy's exact path,
+    /// admissible predicted pressures, (56) solved, an admissible mixture pressure) for
+    /// every cell without branches, vectorized, and `relax` itself for every cell off
+    /// that path. The same bits as `relax` (the test
+    /// `batched_relaxations_give_the_scalar_bits`).
+    #[inline(always)]
+    fn relax_at(
+        &self,
+        model: &SolidFluid<T, StiffenedGas<T>, S>,
+        states: &mut [SVector<T, 13>],
+        at: &[usize],
+        dt: T,
+    ) -> Result<(), (usize, StateError)> {
+        if self.method != EquilibriumMethod::ClosedForm {
+            return relax_each(self, model, states, at, dt);
+        }
+        in_blocks(
+            at,
+            states,
+            #[inline(always)]
+            |states, i| states[i].data.0[0],
+            #[inline(always)]
+            |x| {
+                let s = SVector::from(x);
+                let (w, valid) = SolidFluid::<T, StiffenedGas<T>, S>::unpressured_test(&s);
+                let (ee, exact) =
+                    model
+                        .solid()
+                        .shear()
+                        .plane_specific_energy_branchless(
+                            &SolidFluid::<T, StiffenedGas<T>, S>::finger_of_state(&s),
+                        );
+                let (eos, predicted, rho_e_hydro) = solid_fluid_inputs(model, &s, &w, ee);
+                let (relaxed, direct) =
+                    relax_two_phases_directly(eos, s[5], [s[0], s[1]], predicted, rho_e_hydro);
+                let mut out = s;
+                set_solid_fluid(&mut out, ee, relaxed);
+                ([out[5], out[11], out[12]], valid & exact & direct)
+            },
+            #[inline(always)]
+            |states, i, outcome| match outcome {
+                Some([alpha, es, eg]) => {
+                    let s = &mut states[i];
+                    (s[5], s[11], s[12]) = (alpha, es, eg);
+                    Ok(())
+                }
+                None => self.relax(model, &mut states[i], dt).map_err(|e| (i, e)),
+            },
+        )
     }
 
     /// The equilibrium does not depend on the step.
     fn independent_of_dt(&self) -> bool {
         true
     }
+}
+
+/// The inputs of [`relax_two_phases`] for a solid–fluid cell `s` with primitive
+/// variables `w` (pressures unset) and specific shear energy `ee`: the phases' EOS, the
+/// predicted phase pressures (the solid's from its hydrodynamic energy `e_s - e^e_s`) and
+/// the hydrodynamic energy per unit volume `rho E - rho |v|^2/2 - alpha_s rho_s e^e_s`.
+#[inline(always)]
+fn solid_fluid_inputs<T: Real, S: ShearEnergy<T>>(
+    model: &SolidFluid<T, StiffenedGas<T>, S>,
+    s: &SVector<T, 13>,
+    w: &SVector<T, 12>,
+    ee: T,
+) -> ([StiffenedGas<T>; 2], [T; 2], T) {
+    let (rs, rg) = (w[1], w[2]);
+    let eos = [*model.solid().eos(), *model.fluid().eos()];
+    let predicted = [
+        eos[0].pressure(rs, s[11] / s[0] - ee),
+        eos[1].pressure(rg, s[12] / s[1]),
+    ];
+    let rho = s[0] + s[1];
+    let kinetic = T::lit(0.5) * (s[2] * s[2] + s[3] * s[3]) / rho;
+    (eos, predicted, s[4] - kinetic - s[0] * ee)
+}
+
+/// Writes the relaxed volume fraction and phase energies `(alpha, [e_s, e_g])` of
+/// [`relax_two_phases`] into solid–fluid state `s` (the solid's with its shear energy
+/// `ee` added back).
+#[inline(always)]
+fn set_solid_fluid<T: Real>(s: &mut SVector<T, 13>, ee: T, (alpha, [es, eg]): (T, [T; 2])) {
+    s[5] = alpha;
+    s[11] = es + s[0] * ee;
+    s[12] = eg;
 }
 
 impl<T: Real> Relaxation<T, TwoFluid<StiffenedGas<T>>> for PressureRelaxation {

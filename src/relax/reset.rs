@@ -1,10 +1,13 @@
 //! Resetting the elastic memory of residual solid in fluid cells.
 
 use super::Relaxation;
+use crate::blocks::in_blocks;
 use crate::eos::HydroEos;
 use crate::model::{Model, SolidFluid};
+use crate::real::{cube_root_of_normal, is_positive_normal};
 use crate::shear::ShearEnergy;
 use crate::{Real, StateError};
+use nalgebra::SVector;
 
 /// In cells where the solid is only a residual (`alpha_s < alpha_max`), replace the
 /// cobasis by the unstrained one of the same solid density, `E = (rho_s/rho_s0)^(1/3) I`,
@@ -55,6 +58,52 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> Relaxation<T, SolidFluid<T, E, 
         let mass = s[0];
         s[11] -= mass * released;
         Ok(())
+    }
+
+    /// The cells in blocks of 32, transposed into columns: the cube root and the shear
+    /// energy of every cell without branches, written where the cell is reset and both
+    /// had their exact path; `relax` redoes the reset cells where either had not. The
+    /// same bits as `relax` (the test `batched_relaxations_give_the_scalar_bits`).
+    #[inline(always)]
+    fn relax_at(
+        &self,
+        model: &SolidFluid<T, E, S>,
+        states: &mut [SVector<T, 13>],
+        at: &[usize],
+        dt: T,
+    ) -> Result<(), (usize, StateError)> {
+        in_blocks(
+            at,
+            states,
+            #[inline(always)]
+            |states, i| states[i].data.0[0],
+            #[inline(always)]
+            |x| {
+                let s = SVector::from(x);
+                let (released, exact) = model
+                    .solid()
+                    .shear()
+                    .plane_specific_energy_branchless(&SolidFluid::<T, E, S>::finger_of_state(&s));
+                let ratio = s[0] / s[5] / model.solid().reference_density();
+                let computed = [cube_root_of_normal(ratio), s[11] - s[0] * released];
+                (computed, exact & is_positive_normal(ratio))
+            },
+            #[inline(always)]
+            |states, i, outcome| {
+                let s = &mut states[i];
+                if !(s[5] < self.alpha_max) {
+                    return Ok(());
+                }
+                match outcome {
+                    Some([j, energy]) => {
+                        let z = T::zero();
+                        (s[6], s[7], s[8], s[9], s[10], s[11]) = (j, z, z, j, j, energy);
+                        Ok(())
+                    }
+                    None => self.relax(model, s, dt).map_err(|e| (i, e)),
+                }
+            },
+        )
     }
 
     /// The reset does not depend on the step.

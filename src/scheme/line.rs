@@ -3,7 +3,7 @@
 //! ([`super::PlaneSimulation`]).
 
 use super::isa::widest;
-use super::memo::{MemoSlices, recall};
+use super::memo::{MemoSlices, forget, recall_unchanged, remember};
 use super::{Boundary, Limiter, Reconstruction};
 use crate::model::{GhostFluid, Model, Vector};
 use crate::relax::Relaxation;
@@ -432,21 +432,22 @@ fn slopes<T: Real, M: Model<T>>(
 }
 
 /// [`relax`] of `states`, through `memo` (the last inputs and results of these cells)
-/// when the operators are independent of `dt` ([`Relaxation::independent_of_dt`]).
+/// when the operators are independent of `dt` ([`Relaxation::independent_of_dt`]): only
+/// the cells whose state is not bit for bit their last input are relaxed, all together.
 pub(crate) fn relax_remembering<T: Real, M: Model<T>, R, X: Relaxation<T, M>>(
     num: &Numerics<'_, M, R, X>,
     states: &mut [M::State],
     dt: T,
     (inputs, results): MemoSlices<'_, M::State, M::State>,
 ) -> Result<(), (usize, StateError)> {
-    for (i, s) in states.iter_mut().enumerate() {
-        *s = *recall(s, (&mut inputs[i], &mut results[i]), |input| {
-            let mut out = *input;
-            num.relaxation.relax(num.model, &mut out, dt).map(|()| out)
-        })
-        .map_err(|e| (i, e))?;
+    let mut changed = Vec::with_capacity(states.len());
+    recall_unchanged(states, (&mut *inputs, &mut *results), &mut changed);
+    let outcome = relax_at(num, states, &changed, dt);
+    match outcome {
+        Ok(()) => remember(states, results, &changed),
+        Err(_) => forget(inputs, &changed),
     }
-    Ok(())
+    outcome
 }
 
 /// Applies the relaxations to every state of `states`; the error names the index of the
@@ -456,10 +457,22 @@ pub(crate) fn relax<T: Real, M: Model<T>, R, X: Relaxation<T, M>>(
     states: &mut [M::State],
     dt: T,
 ) -> Result<(), (usize, StateError)> {
-    for (i, s) in states.iter_mut().enumerate() {
-        num.relaxation.relax(num.model, s, dt).map_err(|e| (i, e))?;
-    }
-    Ok(())
+    let every: Vec<usize> = (0..states.len()).collect();
+    relax_at(num, states, &every, dt)
+}
+
+/// [`Relaxation::relax_at`] of the cells `at` of `states`, compiled for the widest
+/// instruction set ([`super::isa`]).
+fn relax_at<T: Real, M: Model<T>, R, X: Relaxation<T, M>>(
+    num: &Numerics<'_, M, R, X>,
+    states: &mut [M::State],
+    at: &[usize],
+    dt: T,
+) -> Result<(), (usize, StateError)> {
+    widest(
+        #[inline(always)]
+        || num.relaxation.relax_at(num.model, states, at, dt),
+    )
 }
 
 /// The local states of `states` into `out` (as long as `states`), all converted

@@ -42,21 +42,42 @@ impl<S: Copy, O: Copy> Memo<S, O> {
     }
 }
 
-/// The result for `input`: the remembered one if `input` is bit for bit the last input,
-/// otherwise `compute(input)`, remembered if it succeeds. Returned by reference to the
-/// memo's entry, so that a caller copies a large result once, where it needs it.
+/// Gives every cell of `states` whose state is bit for bit its last input its last
+/// result, and names the others in `changed` (cleared first), whose states become their
+/// last inputs. Once the caller has computed them, [`remember`] stores their results, or
+/// [`forget`] their inputs where the computation failed.
 #[inline]
-pub(crate) fn recall<'a, T: Real, S: Vector<T>, O: Copy, E>(
-    input: &S,
-    (last_input, last_result): (&mut S, &'a mut O),
-    compute: impl FnOnce(&S) -> Result<O, E>,
-) -> Result<&'a O, E> {
-    // A NaN first component marks a fresh entry: such an input is never recalled.
-    if !same_bits(input, last_input) || input[0].is_nan() {
-        *last_result = compute(input)?;
-        *last_input = *input;
+pub(crate) fn recall_unchanged<T: Real, S: Vector<T>>(
+    states: &mut [S],
+    (inputs, results): MemoSlices<'_, S, S>,
+    changed: &mut Vec<usize>,
+) {
+    changed.clear();
+    for (i, s) in states.iter_mut().enumerate() {
+        // A NaN first component marks a fresh entry: such an input is never recalled.
+        if same_bits(s, &inputs[i]) && !s[0].is_nan() {
+            *s = results[i];
+        } else {
+            inputs[i] = *s;
+            changed.push(i);
+        }
     }
-    Ok(last_result)
+}
+
+/// Stores the states of the cells `changed` by [`recall_unchanged`] as their results.
+#[inline]
+pub(crate) fn remember<S: Copy>(states: &[S], results: &mut [S], changed: &[usize]) {
+    for &i in changed {
+        results[i] = states[i];
+    }
+}
+
+/// Forgets the inputs of the cells `changed` by [`recall_unchanged`], whose results were
+/// not all computed: no input recalls them.
+pub(crate) fn forget<T: Real, S: Vector<T>>(inputs: &mut [S], changed: &[usize]) {
+    for &i in changed {
+        inputs[i] = unknown_state();
+    }
 }
 
 /// Whether two states are equal bit for bit (`==` would take `-0.0` for `0.0`, and the
@@ -66,8 +87,8 @@ fn same_bits<T: Real, S: Vector<T>>(a: &S, b: &S) -> bool {
     (0..S::LEN).all(|k| a[k].to_f64_lossy().to_bits() == b[k].to_f64_lossy().to_bits())
 }
 
-/// A fresh memo's input: all components NaN; [`recall`] never recalls an input whose
-/// first component is NaN.
+/// A fresh memo's input: all components NaN; [`recall_unchanged`] never recalls an
+/// input whose first component is NaN.
 pub(crate) fn unknown_state<T: Real, S: Vector<T>>() -> S {
     let mut s = S::zeros();
     for k in 0..S::LEN {

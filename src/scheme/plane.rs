@@ -6,8 +6,7 @@ use std::sync::Arc;
 use rayon::prelude::*;
 
 use super::axisymmetric::{self, Geometry};
-use super::line::{GHOSTS, LineSweep, Numerics, convert_all, relax, relax_remembering};
-use super::memo::{Memo, unknown_state};
+use super::line::{GHOSTS, LineSweep, Numerics, convert_all, relax};
 use super::{
     Boundary, Grid, Reconstruction, Safety, TimeStepping, check_cfl, check_periodic_pair,
     check_stop, checked_step, with_safety,
@@ -271,8 +270,6 @@ pub struct PlaneSimulation<T: Real, M: Model<T>, R, X> {
     recoveries: usize,
     /// Grid-sized work vectors, recycled from step to step.
     buffers: Buffers<M::State, M::Local>,
-    /// Each cell's last relaxation in each frame (indexed by [`Axis`]).
-    memos: [Memo<M::State, M::State>; 2],
 }
 
 impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
@@ -414,7 +411,6 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
             safety: Safety::default(),
             recoveries: 0,
             buffers: Buffers::default(),
-            memos: Default::default(),
         };
         sim.exchange_halos(&mut stored, Axis::X);
         sim.states = stored;
@@ -827,7 +823,6 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
         let mut spare = self.buffers.states();
         // The first sweep's validated states, then (overwritten) the step's result.
         let mut validated = self.buffers.locals();
-        let mut memos = std::mem::take(&mut self.memos[second as usize]);
         let result = match first {
             Axis::X => self.two_sweeps(
                 first,
@@ -849,7 +844,7 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
         }
         .and_then(|()| {
             let v = &mut validated;
-            self.relax_and_validate(&mut out, second, (dt, t_new), &mut memos, &locals[0], v)
+            self.relax_and_validate(&mut out, second, (dt, t_new), &locals[0], v)
         });
         if result.is_ok() {
             match second {
@@ -864,7 +859,6 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
         for v in [input, out, spare] {
             self.buffers.keep_states(v);
         }
-        self.memos[second as usize] = memos;
         match result {
             Ok(()) => Ok((second, validated)),
             Err(e) => {
@@ -888,7 +882,6 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
         let (mut yx, mut spare) = (self.buffers.states(), self.buffers.states());
         // The first sweep's validated states, then (overwritten) the step's result.
         let (mut locals_y, mut validated) = (self.buffers.locals(), self.buffers.locals());
-        let mut memos = std::mem::take(&mut self.memos);
         let result = (|| {
             self.transform(&self.states, Axis::X, &mut frame_y);
             let y = self.validate(&frame_y, Axis::Y, self.time, &mut locals_y);
@@ -913,16 +906,8 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
                 .zip(frame_y.par_iter())
                 .for_each(|(b, a)| *b = (*a + *b) * half);
             let v = &mut validated;
-            self.relax_and_validate(
-                &mut yx,
-                Axis::X,
-                (dt, t_new),
-                &mut memos[0],
-                &locals_x[0],
-                v,
-            )
+            self.relax_and_validate(&mut yx, Axis::X, (dt, t_new), &locals_x[0], v)
         })();
-        self.memos = memos;
         for v in [frame_y, xy, spare] {
             self.buffers.keep_states(v);
         }
@@ -969,38 +954,28 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
     }
 
     /// The relaxations with `dt` (the step ending at `t_new`) on every cell of `states`
-    /// (held in frame `axis`), through `memo` (the frame's memo of relaxations), then the
-    /// validated states into `out` (`filler`: any valid local state).
+    /// (held in frame `axis`), then the validated states into `out` (`filler`: any valid
+    /// local state).
+    ///
+    /// Every cell is relaxed, changed or not. The 1D driver remembers each cell's last
+    /// relaxation ([`super::memo`]); in 2D, where that memo is two grid-sized arrays of
+    /// states per frame, comparing with it and copying through it cost more than the
+    /// batched relaxations it saved (`docs/performance.md`, change 27).
     fn relax_and_validate(
         &self,
         states: &mut [M::State],
         axis: Axis,
         (dt, t_new): (T, T),
-        memo: &mut Memo<M::State, M::State>,
         filler: &M::Local,
         out: &mut Vec<M::Local>,
     ) -> Result<()> {
         let (_, len) = self.lines(axis);
         let num = self.numerics();
-        let failure = if self.relaxation.independent_of_dt() {
-            let (inputs, results) = memo.slices_mut(states.len(), unknown_state(), unknown_state());
-            states
-                .par_chunks_mut(len)
-                .zip(inputs.par_chunks_mut(len).zip(results.par_chunks_mut(len)))
-                .enumerate()
-                .filter_map(|(k, (line, memo))| {
-                    relax_remembering(&num, line, dt, memo)
-                        .err()
-                        .map(|(c, e)| (k, c, e))
-                })
-                .min_by_key(|(k, c, _)| (*k, *c))
-        } else {
-            states
-                .par_chunks_mut(len)
-                .enumerate()
-                .filter_map(|(k, line)| relax(&num, line, dt).err().map(|(c, e)| (k, c, e)))
-                .min_by_key(|(k, c, _)| (*k, *c))
-        };
+        let failure = states
+            .par_chunks_mut(len)
+            .enumerate()
+            .filter_map(|(k, line)| relax(&num, line, dt).err().map(|(c, e)| (k, c, e)))
+            .min_by_key(|(k, c, _)| (*k, *c));
         let failure = match failure {
             Some((k, c, e)) => Err(self.locate(e, axis, k, c).at_time(t_new.to_f64_lossy())),
             None => Ok(()),

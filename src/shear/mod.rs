@@ -124,6 +124,15 @@ pub trait ShearEnergy<T: Real>: Copy + Debug + PartialEq + Send + Sync + 'static
         self.specific_energy(&g.matrix())
     }
 
+    /// [`ShearEnergy::plane_specific_energy`] for the cells of a vectorized loop (the
+    /// batched relaxations), and whether the result has its bits, as
+    /// [`ShearEnergy::plane_energy_and_stress_branchless`]. The default returns
+    /// `plane_specific_energy` and `true`.
+    #[inline(always)]
+    fn plane_specific_energy_branchless(&self, g: &PlaneFinger<T>) -> (T, bool) {
+        (self.plane_specific_energy(g), true)
+    }
+
     /// [`ShearEnergy::energy_and_stress`] of a Finger tensor of plane form; the deviator
     /// has the same form. The default goes through the general 3×3 methods; override it
     /// where a closed form is cheaper (every model of this crate calls it several times

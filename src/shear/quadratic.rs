@@ -69,12 +69,23 @@ impl<T: Real> QuadraticShear<T> {
         g / det3(g).cube_root()
     }
 
-    /// The entries `[a, b, c, d]` of `Gbar = G/(det G)^(1/3)` for a plane `G`.
-    #[inline]
-    fn plane_unimodular(g: &PlaneFinger<T>) -> [T; 4] {
-        let k = g.det().inverse_cube_root();
+    /// The entries `[a, b, c, d]` of `Gbar = G/(det G)^(1/3)` for a plane `G`, given
+    /// `k = (det G)^(-1/3)`.
+    #[inline(always)]
+    fn plane_unimodular(g: &PlaneFinger<T>, k: T) -> [T; 4] {
         let (g11, g12, g22, g33) = g.entries();
         [g11 * k, g12 * k, g22 * k, g33 * k]
+    }
+
+    /// The specific energy of a plane `Gbar` with entries `[a, b, c, d]`.
+    #[inline(always)]
+    fn plane_energy_of_unimodular(&self, [a, b, c, d]: [T; 4]) -> T {
+        let one = T::one();
+        self.energy_factor()
+            * ((a - one) * (a - one)
+                + T::lit(2.0) * b * b
+                + (c - one) * (c - one)
+                + (d - one) * (d - one))
     }
 
     #[inline]
@@ -118,13 +129,18 @@ impl<T: Real> ShearEnergy<T> for QuadraticShear<T> {
     /// `tr (Gbar - I)^2 = (a-1)^2 + 2b^2 + (c-1)^2 + (d-1)^2`.
     #[inline]
     fn plane_specific_energy(&self, g: &PlaneFinger<T>) -> T {
-        let [a, b, c, d] = Self::plane_unimodular(g);
-        let one = T::one();
-        self.energy_factor()
-            * ((a - one) * (a - one)
-                + T::lit(2.0) * b * b
-                + (c - one) * (c - one)
-                + (d - one) * (d - one))
+        self.plane_energy_of_unimodular(Self::plane_unimodular(g, g.det().inverse_cube_root()))
+    }
+
+    /// The division-free inverse cube root without its branch, as in
+    /// [`ShearEnergy::plane_energy_and_stress_branchless`].
+    #[inline(always)]
+    fn plane_specific_energy_branchless(&self, g: &PlaneFinger<T>) -> (T, bool) {
+        let k = inverse_cube_root_of_normal(g.det());
+        (
+            self.plane_energy_of_unimodular(Self::plane_unimodular(g, k)),
+            is_positive_normal(g.det()),
+        )
     }
 
     /// Closed form of (13): `Gbar^2` has entries `a^2 + b^2`, `b (a + c)`, `b^2 + c^2`,

@@ -1,16 +1,10 @@
 //! The batched conversions of [`SolidFluid`] (`Model::local_at` and its siblings): the
-//! cells of a batch in blocks of [`BLOCK`], each block transposed into columns (one
-//! array per component), converted by one loop over the columns, and the results
-//! written back into the cells' local states.
-//!
-//! The loop's body is the arithmetic of the scalar conversions of the parent module,
-//! operation for operation, without their branches: every check is evaluated and
-//! combined into one flag per cell, where the scalar code returns at the first failure.
-//! Without branches, and reading and writing whole columns, the loop is compiled into
-//! vector instructions, four cells per instruction under AVX2 (`scheme::isa`). IEEE
-//! arithmetic gives the same bits in a vector lane as in a scalar register, and Rust
-//! contracts no multiply–add and reorders no sum, so each cell gets the bits of the
-//! scalar conversion (the test below compares them; `docs/performance.md`, change 24).
+//! cells of a batch in blocks of columns ([`crate::blocks`]), each converted by the
+//! arithmetic of the scalar conversions of the parent module, operation for operation,
+//! without their branches: every check is evaluated and combined into one flag per
+//! cell, where the scalar code returns at the first failure. Each cell gets the bits of
+//! the scalar conversion (the test below compares them; `docs/performance.md`, change
+//! 24).
 //!
 //! The one branch of the scalar arithmetic is in the inverse cube root of the shear
 //! energy, for a `det G` that is not a positive normal number (zero, subnormal, infinite
@@ -19,87 +13,48 @@
 
 use super::{SolidFluid, SolidFluidLocal, prim_of_state, state_of_prim};
 use crate::Real;
+use crate::blocks::in_blocks;
 use crate::eos::HydroEos;
 use crate::model::{Model, write_ok};
 use crate::shear::ShearEnergy;
 use nalgebra::SVector;
+use std::convert::Infallible;
 
-/// Cells per block: 32 cells' columns of inputs and results take about 7 kB (`f64`),
-/// well inside the first-level cache.
-const BLOCK: usize = 32;
-
-/// `C` columns of a block: component `k` of cell `j` at `[k][j]`.
-type Columns<T, const C: usize> = [[T; BLOCK]; C];
-
-/// The flags of the cells of a block: whether the conversion passed its one-pass test,
-/// and whether its arithmetic was exact (else the scalar conversion redoes the cell).
-struct Flags {
-    good: [bool; BLOCK],
-    exact: [bool; BLOCK],
-}
-
-/// Cell `j` of `columns`.
+/// Runs `convert` on the items of `inputs` named by `at` ([`in_blocks`]): `gather`
+/// gives an item's inputs, `convert` a cell's results and flag, and `scatter` writes a
+/// cell's results into its entry of `out` where its flag is set (field by field: a
+/// whole local state built first and then copied costs a copy of 256 bytes). Every other cell goes through `redo`, the scalar conversion, which
+/// writes only a success and returns whether it succeeded: a rejection is then the
+/// scalar code's by construction, and rejected cells are rare.
 #[inline(always)]
-fn cell_of<T: Real, const C: usize>(columns: &Columns<T, C>, j: usize) -> [T; C] {
-    let mut x = [T::zero(); C];
-    for (xk, column) in x.iter_mut().zip(columns) {
-        *xk = column[j];
-    }
-    x
-}
-
-/// Sets cell `j` of `columns` to `x`.
-#[inline(always)]
-fn set_cell<T: Real, const C: usize>(columns: &mut Columns<T, C>, j: usize, x: &[T; C]) {
-    for (column, &xk) in columns.iter_mut().zip(x) {
-        column[j] = xk;
-    }
-}
-
-/// Fresh columns (their first contents are never read).
-#[inline(always)]
-fn columns<T: Real, const C: usize>() -> Columns<T, C> {
-    [[T::zero(); BLOCK]; C]
-}
-
-/// Runs `convert` on the items of `inputs` named by `at`, a block at a time: `gather`
-/// copies the block's items into input columns, `convert` fills the result columns and
-/// the flags of its first `n` cells, and `scatter` writes a cell's result into its
-/// entry of `out` where it passed the test and was exact (field by field: a whole local
-/// state built first and then copied costs a copy of 256 bytes). Every other cell goes
-/// through `redo`, the scalar conversion, which writes only a success and returns
-/// whether it succeeded: a rejection is then the scalar code's by construction, and
-/// rejected cells are rare.
-#[inline(always)]
-fn in_blocks<T: Real, I, O, const CI: usize, const CO: usize>(
+fn convert_in_blocks<T: Real, I, O, const CI: usize, const CO: usize>(
     inputs: &[I],
     at: &[usize],
     (out, ok): (&mut [O], &mut [bool]),
     gather: impl Fn(&I) -> [T; CI],
-    convert: impl Fn(&Columns<T, CI>, usize, &mut Columns<T, CO>, &mut Flags),
-    scatter: impl Fn(&I, &Columns<T, CO>, usize, &mut O),
+    convert: impl Fn([T; CI]) -> ([T; CO], bool),
+    scatter: impl Fn(&I, [T; CO], &mut O),
     redo: impl Fn(&I, &mut O) -> bool,
 ) {
-    let mut input = columns::<T, CI>();
-    let mut result = columns::<T, CO>();
-    let mut flags = Flags {
-        good: [false; BLOCK],
-        exact: [true; BLOCK],
-    };
-    for block in at.chunks(BLOCK) {
-        for (j, &i) in block.iter().enumerate() {
-            set_cell(&mut input, j, &gather(&inputs[i]));
-        }
-        convert(&input, block.len(), &mut result, &mut flags);
-        for (j, &i) in block.iter().enumerate() {
-            ok[i] = if flags.exact[j] && flags.good[j] {
-                scatter(&inputs[i], &result, j, &mut out[i]);
-                true
-            } else {
-                redo(&inputs[i], &mut out[i])
+    let outcome: Result<(), Infallible> = in_blocks(
+        at,
+        &mut (out, ok),
+        #[inline(always)]
+        |_, i| gather(&inputs[i]),
+        convert,
+        #[inline(always)]
+        |(out, ok), i, result| {
+            ok[i] = match result {
+                Some(r) => {
+                    scatter(&inputs[i], r, &mut out[i]);
+                    true
+                }
+                None => redo(&inputs[i], &mut out[i]),
             };
-        }
-    }
+            Ok(())
+        },
+    );
+    let Ok(()) = outcome;
 }
 
 /// The scalars of a local state: the specific total energy, the sound speed, `e_s, e_g`
@@ -131,29 +86,25 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> SolidFluid<T, E, S> {
         out: &mut [SolidFluidLocal<T>],
         ok: &mut [bool],
     ) {
-        in_blocks(
+        convert_in_blocks(
             prims,
             at,
             (out, ok),
             #[inline(always)]
             |w| w.data.0[0],
             #[inline(always)]
-            |w: &Columns<T, 12>, n, r: &mut Columns<T, 14>, flags| {
-                for j in 0..n {
-                    let (l, good, exact) = self.local_test_and_state(&SVector::from(cell_of(w, j)));
-                    let st = &l.state;
-                    let [e, c, es, eg, s11, s12, s33] = scalars_of(&l);
-                    let computed = [
-                        st[0], st[1], st[2], st[3], st[4], st[11], st[12], e, c, es, eg, s11, s12,
-                        s33,
-                    ];
-                    set_cell(r, j, &computed);
-                    (flags.good[j], flags.exact[j]) = (good, exact);
-                }
+            |w| {
+                let (l, good, exact) = self.local_test_and_state(&SVector::from(w));
+                let st = &l.state;
+                let [e, c, es, eg, s11, s12, s33] = scalars_of(&l);
+                let computed = [
+                    st[0], st[1], st[2], st[3], st[4], st[11], st[12], e, c, es, eg, s11, s12, s33,
+                ];
+                (computed, good & exact)
             },
             #[inline(always)]
-            |w, r, j, o| {
-                let c = |k: usize| r[k][j];
+            |w, r, o| {
+                let c = |k: usize| r[k];
                 o.prim = *w;
                 o.state = state_of_prim(w, [c(0), c(1), c(2), c(3), c(4), c(5), c(6)]);
                 set_scalars(o, [c(7), c(8), c(9), c(10), c(11), c(12), c(13)]);
@@ -172,30 +123,27 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> SolidFluid<T, E, S> {
         out: &mut [SolidFluidLocal<T>],
         ok: &mut [bool],
     ) {
-        in_blocks(
+        convert_in_blocks(
             states,
             at,
             (out, ok),
             #[inline(always)]
             |s| s.data.0[0],
             #[inline(always)]
-            |s: &Columns<T, 13>, n, r: &mut Columns<T, 14>, flags| {
-                for j in 0..n {
-                    let s = SVector::from(cell_of(s, j));
-                    let (p, good, exact) = self.prim_with_shear_test(&s);
-                    let l = self.local_of_prim_with_shear(&s, &p);
-                    let w = &l.prim;
-                    let [e, c, es, eg, s11, s12, s33] = scalars_of(&l);
-                    let computed = [
-                        w[1], w[2], w[3], w[4], w[5], w[6], l.state[4], e, c, es, eg, s11, s12, s33,
-                    ];
-                    set_cell(r, j, &computed);
-                    (flags.good[j], flags.exact[j]) = (good, exact);
-                }
+            |s| {
+                let s = SVector::from(s);
+                let (p, good, exact) = self.prim_with_shear_test(&s);
+                let l = self.local_of_prim_with_shear(&s, &p);
+                let w = &l.prim;
+                let [e, c, es, eg, s11, s12, s33] = scalars_of(&l);
+                let computed = [
+                    w[1], w[2], w[3], w[4], w[5], w[6], l.state[4], e, c, es, eg, s11, s12, s33,
+                ];
+                (computed, good & exact)
             },
             #[inline(always)]
-            |s, r, j, o| {
-                let c = |k: usize| r[k][j];
+            |s, r, o| {
+                let c = |k: usize| r[k];
                 o.state = *s;
                 o.state[4] = c(6);
                 o.prim = prim_of_state(s, [c(0), c(1), c(2), c(3), c(4), c(5)]);
@@ -215,25 +163,21 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> SolidFluid<T, E, S> {
         out: &mut [(SVector<T, 13>, SVector<T, 13>)],
         ok: &mut [bool],
     ) {
-        in_blocks(
+        convert_in_blocks(
             states,
             at,
             (out, ok),
             #[inline(always)]
             |s| s.data.0[0],
             #[inline(always)]
-            |s: &Columns<T, 13>, n, r: &mut Columns<T, 8>, flags| {
-                for j in 0..n {
-                    let ((w, dev, _), good, exact) =
-                        self.prim_with_shear_test(&SVector::from(cell_of(s, j)));
-                    let computed = [w[1], w[2], w[3], w[4], w[5], w[6], dev.s11, dev.s12];
-                    set_cell(r, j, &computed);
-                    (flags.good[j], flags.exact[j]) = (good, exact);
-                }
+            |s| {
+                let ((w, dev, _), good, exact) = self.prim_with_shear_test(&SVector::from(s));
+                let computed = [w[1], w[2], w[3], w[4], w[5], w[6], dev.s11, dev.s12];
+                (computed, good & exact)
             },
             #[inline(always)]
-            |s, r, j, o| {
-                let c = |k: usize| r[k][j];
+            |s, r, o| {
+                let c = |k: usize| r[k];
                 let w = prim_of_state(s, [c(0), c(1), c(2), c(3), c(4), c(5)]);
                 *o = Self::coefficients(&w, c(6), c(7));
             },
@@ -244,14 +188,14 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> SolidFluid<T, E, S> {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::{Solid, presets};
 
     /// States of every kind the batches meet: copper, air, mixtures, strained and
     /// compressed, and inadmissible ones (each rule of spec §2.6 broken somewhere), in
     /// more cells than a block.
-    fn states(model: &SolidFluid) -> Vec<SVector<f64, 13>> {
+    pub(crate) fn states(model: &SolidFluid) -> Vec<SVector<f64, 13>> {
         let rho0 = model.solid().reference_density();
         let mut out = Vec::new();
         for i in 0..150 {

@@ -1,0 +1,76 @@
+//! Blocks of cells as columns, for per-cell kernels that the compiler vectorizes: the
+//! batched conversions of [`SolidFluid`](crate::model::SolidFluid) and the batched
+//! relaxations ([`crate::relax`]).
+//!
+//! A kernel runs on [`BLOCK`] cells at a time, transposed into columns (one array per
+//! component). Its body is the arithmetic of a scalar per-cell function without that
+//! function's branches: every check is evaluated and combined into one flag per cell, and
+//! every `if` between computed values is a select. Without branches, and reading and
+//! writing whole columns, the loop over the block's cells compiles into vector
+//! instructions, four cells per instruction under AVX2 (`scheme::isa`). IEEE arithmetic
+//! gives the same bits in a vector lane as in a scalar register, and Rust contracts no
+//! multiply–add and reorders no sum, so a cell whose flag is set gets the bits of the
+//! scalar function; every other cell goes through the scalar function itself
+//! (`docs/performance.md`, changes 24 and 27).
+
+use crate::Real;
+
+/// Cells per block: 32 cells' columns of inputs and results take about 7 kB (`f64`),
+/// well inside the first-level cache.
+const BLOCK: usize = 32;
+
+/// `C` columns of a block: component `k` of cell `j` at `[k][j]`.
+type Columns<T, const C: usize> = [[T; BLOCK]; C];
+
+/// Cell `j` of `columns`.
+#[inline(always)]
+fn cell_of<T: Real, const C: usize>(columns: &Columns<T, C>, j: usize) -> [T; C] {
+    let mut x = [T::zero(); C];
+    for (xk, column) in x.iter_mut().zip(columns) {
+        *xk = column[j];
+    }
+    x
+}
+
+/// Sets cell `j` of `columns` to `x`.
+#[inline(always)]
+fn set_cell<T: Real, const C: usize>(columns: &mut Columns<T, C>, j: usize, x: &[T; C]) {
+    for (column, &xk) in columns.iter_mut().zip(x) {
+        column[j] = xk;
+    }
+}
+
+/// Runs `kernel` on the cells named by `at`, a block at a time. `gather(context, i)`
+/// gives the inputs of cell `i`; `kernel(inputs)` gives a cell's results and its flag,
+/// and runs in one loop over the block's columns (it must be inlined and branch-free to
+/// be vectorized); then `finish(context, i, outcome)` takes each cell of the block in
+/// the order of `at`, with `outcome` the cell's results where its flag is set and `None`
+/// where the scalar function must redo it. The first error of `finish` stops the run
+/// and is returned: the cells after it are left as they were.
+#[inline(always)]
+pub(crate) fn in_blocks<T: Real, C: ?Sized, E, const CI: usize, const CO: usize>(
+    at: &[usize],
+    context: &mut C,
+    gather: impl Fn(&C, usize) -> [T; CI],
+    kernel: impl Fn([T; CI]) -> ([T; CO], bool),
+    mut finish: impl FnMut(&mut C, usize, Option<[T; CO]>) -> Result<(), E>,
+) -> Result<(), E> {
+    // Fresh columns: their first contents are never read.
+    let mut input: Columns<T, CI> = [[T::zero(); BLOCK]; CI];
+    let mut result: Columns<T, CO> = [[T::zero(); BLOCK]; CO];
+    let mut passed = [false; BLOCK];
+    for block in at.chunks(BLOCK) {
+        for (j, &i) in block.iter().enumerate() {
+            set_cell(&mut input, j, &gather(context, i));
+        }
+        for (j, flag) in passed.iter_mut().enumerate().take(block.len()) {
+            let (y, ok) = kernel(cell_of(&input, j));
+            set_cell(&mut result, j, &y);
+            *flag = ok;
+        }
+        for (j, &i) in block.iter().enumerate() {
+            finish(context, i, passed[j].then(|| cell_of(&result, j)))?;
+        }
+    }
+    Ok(())
+}

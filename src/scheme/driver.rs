@@ -1,6 +1,6 @@
 //! The generic 1D finite-volume driver.
 
-use super::line::{GHOSTS, LineSweep, Numerics, relax, relax_remembering, validate};
+use super::line::{GHOSTS, LineLocals, LineSweep, Numerics, relax, relax_remembering, validate};
 use super::memo::{Memo, unknown_state};
 use super::{
     Boundary, Grid, Reconstruction, Safety, TimeStepping, check_cfl, check_periodic_pair,
@@ -283,7 +283,7 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>> Simulati
         line.sweep(
             &num,
             &self.states,
-            &interior,
+            LineLocals::Given(&interior),
             self.boundaries,
             dt / self.grid.dx(),
         );

@@ -35,6 +35,23 @@ pub(crate) struct Numerics<'a, M, R, X> {
     pub reconstruction: Reconstruction,
 }
 
+/// Where a sweep takes the local states of its line's cells from.
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum LineLocals<'a, L> {
+    /// Given by the caller, who validated the line (1D).
+    Given(&'a [L]),
+    /// Converted from the line's states by the sweep, all together
+    /// ([`Model::local_of_state_at`]), into its own extended line (2D, whose validations
+    /// keep no local states: at 700 × 300 cells those were 54 MB written per validation
+    /// and read again by the sweep, `docs/performance.md`, change 28). The caller has
+    /// validated the states, so every conversion succeeds; `filler` is any valid local
+    /// state, to size the buffer with.
+    Converted {
+        /// Any valid local state.
+        filler: &'a L,
+    },
+}
+
 /// Scratch buffers of one line, reused from sweep to sweep (one per thread in 2D).
 #[derive(Debug, Clone)]
 pub(crate) struct LineSweep<T: Real, M: Model<T>> {
@@ -53,6 +70,8 @@ pub(crate) struct LineSweep<T: Real, M: Model<T>> {
     hancock: HancockBuffers<T, M>,
     /// The line after the sweep and the relaxations.
     pub next: Vec<M::State>,
+    /// The scratch of the conversion of the line ([`LineLocals::Converted`]).
+    converting: (Vec<usize>, Vec<bool>),
 }
 
 /// The work buffers of the MUSCL–Hancock stages, indexed like the extended line (the
@@ -112,19 +131,20 @@ impl<T: Real, M: Model<T>> Default for LineSweep<T, M> {
             faces: Vec::new(),
             hancock: HancockBuffers::default(),
             next: Vec::new(),
+            converting: (Vec::new(), Vec::new()),
         }
     }
 }
 
 impl<T: Real, M: Model<T>> LineSweep<T, M> {
-    /// One hyperbolic step of the line `states` (validated as `interior`) into
+    /// One hyperbolic step of the line `states` (with the local states `interior`) into
     /// `self.next`, with `ratio = dt / dx`; the relaxations are the caller's. Compiled
     /// for the processor's widest instruction set ([`super::isa`]).
     pub fn sweep<R: RiemannSolver<T, M>, X>(
         &mut self,
         num: &Numerics<'_, M, R, X>,
         states: &[M::State],
-        interior: &[M::Local],
+        interior: LineLocals<'_, M::Local>,
         boundaries: [Boundary; 2],
         ratio: T,
     ) {
@@ -141,14 +161,14 @@ impl<T: Real, M: Model<T>> LineSweep<T, M> {
         &mut self,
         num: &Numerics<'_, M, R, X>,
         states: &[M::State],
-        interior: &[M::Local],
+        interior: LineLocals<'_, M::Local>,
         boundaries: [Boundary; 2],
         ratio: T,
     ) {
         let model = num.model;
-        self.fill_ghosts(model, interior, boundaries);
+        self.fill_ghosts(model, states, interior, boundaries);
         self.reconstruct(model, num.reconstruction, ratio * T::lit(0.5));
-        self.solve_faces(model, num.riemann, interior.len());
+        self.solve_faces(model, num.riemann, states.len());
         self.update(states, ratio);
         if model.sliding().is_some() {
             self.correct_crossed_cells(model, states);
@@ -161,10 +181,21 @@ impl<T: Real, M: Model<T>> LineSweep<T, M> {
         (self.faces[i].right.flux + self.faces[i + 1].left.flux) * T::lit(0.5)
     }
 
-    /// `locals` = left ghosts, interior, right ghosts.
+    /// The local states of the last sweep's line (without its ghosts).
+    pub(crate) fn interior(&self) -> &[M::Local] {
+        &self.locals[GHOSTS..self.locals.len() - GHOSTS]
+    }
+
+    /// `locals` = left ghosts, interior (the local states of `states`), right ghosts.
     #[inline(always)]
-    fn fill_ghosts(&mut self, model: &M, interior: &[M::Local], boundaries: [Boundary; 2]) {
-        let n = interior.len();
+    fn fill_ghosts(
+        &mut self,
+        model: &M,
+        states: &[M::State],
+        interior: LineLocals<'_, M::Local>,
+        boundaries: [Boundary; 2],
+    ) {
+        let n = states.len();
         let mirror = |l: &M::Local, wall| -> M::Local {
             // A mirrored valid state is valid: the conversion cannot fail.
             model
@@ -174,8 +205,6 @@ impl<T: Real, M: Model<T>> LineSweep<T, M> {
         // Every buffer of the line is this long (the faces one shorter): reserving it
         // once avoids growing them cell by cell in a fresh sweep buffer.
         let extended = n + 2 * GHOSTS;
-        self.locals.clear();
-        self.locals.reserve(extended);
         self.coeffs.clear();
         self.coeffs.reserve(extended);
         self.solid.clear();
@@ -184,20 +213,33 @@ impl<T: Real, M: Model<T>> LineSweep<T, M> {
         self.faces.reserve(extended);
         self.next.clear();
         self.next.reserve(n);
-        for j in 0..GHOSTS {
-            self.locals.push(match boundaries[0] {
-                Boundary::Transmissive => interior[0],
-                Boundary::Wall(w) => mirror(&interior[GHOSTS - 1 - j], w),
-                Boundary::Periodic => interior[n - GHOSTS + j],
-            });
+        let (lo, hi) = (GHOSTS, GHOSTS + n);
+        match interior {
+            LineLocals::Given(given) => {
+                self.locals.resize(extended, given[0]);
+                self.locals[lo..hi].copy_from_slice(given);
+            }
+            LineLocals::Converted { filler } => {
+                self.locals.resize(extended, *filler);
+                let (at, ok) = &mut self.converting;
+                convert_all(model, states, &mut self.locals[lo..hi], (at, ok));
+                debug_assert!(ok.iter().all(|&good| good), "a validated state failed");
+            }
         }
-        self.locals.extend_from_slice(interior);
+        let locals = &mut self.locals;
+        for j in 0..GHOSTS {
+            locals[j] = match boundaries[0] {
+                Boundary::Transmissive => locals[lo],
+                Boundary::Wall(w) => mirror(&locals[lo + GHOSTS - 1 - j], w),
+                Boundary::Periodic => locals[hi - GHOSTS + j],
+            };
+        }
         for k in 0..GHOSTS {
-            self.locals.push(match boundaries[1] {
-                Boundary::Transmissive => interior[n - 1],
-                Boundary::Wall(w) => mirror(&interior[n - 1 - k], w),
-                Boundary::Periodic => interior[k],
-            });
+            locals[hi + k] = match boundaries[1] {
+                Boundary::Transmissive => locals[hi - 1],
+                Boundary::Wall(w) => mirror(&locals[hi - 1 - k], w),
+                Boundary::Periodic => locals[lo + k],
+            };
         }
         if model.sliding().is_some() {
             let solid = self.locals.iter().map(|l| model.is_solid(&model.state(l)));
@@ -612,8 +654,9 @@ mod tests {
         // ones plus the flow, are below 6 km/s.
         let ratio = 0.4 / 6000.0;
         let (mut widest, mut baseline) = (LineSweep::default(), LineSweep::default());
-        widest.sweep(&num, &states, &interior, boundaries, ratio);
-        baseline.sweep_inlined(&num, &states, &interior, boundaries, ratio);
+        let given = LineLocals::Given(&interior);
+        widest.sweep(&num, &states, given, boundaries, ratio);
+        baseline.sweep_inlined(&num, &states, given, boundaries, ratio);
         let bits = |line: &LineSweep<f64, SolidFluid>| -> Vec<u64> {
             line.next
                 .iter()
@@ -621,6 +664,18 @@ mod tests {
                 .collect()
         };
         assert_eq!(bits(&widest), bits(&baseline));
+        // A sweep that converts its line itself gives the same bits, in a buffer that
+        // swept a longer line and then a shorter one before.
+        let mut converting = LineSweep::default();
+        let filler = LineLocals::Converted {
+            filler: &interior[7],
+        };
+        let longer: Vec<_> = states.iter().chain(&states).copied().collect();
+        converting.sweep(&num, &longer, filler, boundaries, ratio);
+        converting.sweep(&num, &states[..20], filler, boundaries, ratio);
+        converting.sweep(&num, &states, filler, boundaries, ratio);
+        assert_eq!(bits(&converting), bits(&widest));
+        assert_eq!(converting.interior(), &interior[..]);
         // The states did change: the comparison is not between two copies of the input.
         assert!(
             widest

@@ -6,7 +6,7 @@ use std::sync::Arc;
 use rayon::prelude::*;
 
 use super::axisymmetric::{self, Geometry};
-use super::line::{GHOSTS, LineSweep, Numerics, convert_all, relax};
+use super::line::{GHOSTS, LineLocals, LineSweep, Numerics, convert_all, relax};
 use super::{
     Boundary, Grid, Reconstruction, Safety, TimeStepping, check_cfl, check_periodic_pair,
     check_stop, checked_step, with_safety,
@@ -19,6 +19,10 @@ use crate::riemann::RiemannSolver;
 use crate::{Error, Real, Result, StateError};
 use std::ops::Range;
 use std::path::Path;
+
+/// New lines a frame change writes together ([`PlaneSimulation`]'s `transform`): 8
+/// adjacent states of an old line, 832 bytes of the solid–fluid model, are read at once.
+const TRANSPOSE_TILE: usize = 8;
 
 /// A uniform Cartesian grid: cell `(i, j)` spans `[x_i, x_{i+1}] × [y_j, y_{j+1}]`.
 /// Cell arrays are row-major with `x` fastest: cell `(i, j)` is at index `i + nx j`.
@@ -142,55 +146,71 @@ impl Axis {
     }
 }
 
-/// Grid-sized vectors of states and local states that a step needs for its
-/// intermediate results, handed back after it for the next step.
+/// Grid-sized vectors of states that a step needs for its intermediate results, handed
+/// back after it for the next step.
 ///
 /// Every step fills a few vectors as large as the grid. Allocated afresh each step, a
-/// vector above glibc's mmap threshold (dynamic, at most 32 MiB: 131 000 cells of
-/// 256-byte local states) is mapped anew and unmapped when freed, so the system maps it
-/// page by page again as each step first writes it. At 700 × 300 cells that was about
-/// 29 000 page faults per step, and half the time of the Taylor bar's first steps
-/// (`docs/performance.md`, change 16).
+/// vector above glibc's mmap threshold (dynamic, at most 32 MiB) is mapped anew and
+/// unmapped when freed, so the system maps it page by page again as each step first
+/// writes it. At 700 × 300 cells that was about 29 000 page faults per step, and half
+/// the time of the Taylor bar's first steps (`docs/performance.md`, change 16).
 #[derive(Debug, Clone)]
-struct Buffers<S, L> {
+struct Buffers<S> {
     states: Vec<Vec<S>>,
-    locals: Vec<Vec<L>>,
 }
 
-impl<S, L> Default for Buffers<S, L> {
+impl<S> Default for Buffers<S> {
     fn default() -> Self {
-        Buffers {
-            states: Vec::new(),
-            locals: Vec::new(),
-        }
+        Buffers { states: Vec::new() }
     }
 }
 
-impl<S, L> Buffers<S, L> {
+impl<S> Buffers<S> {
     /// A vector of states to overwrite (its contents are those of an earlier step).
     fn states(&mut self) -> Vec<S> {
         self.states.pop().unwrap_or_default()
-    }
-
-    /// A vector of local states to overwrite.
-    fn locals(&mut self) -> Vec<L> {
-        self.locals.pop().unwrap_or_default()
     }
 
     /// Keeps `v` for a later step.
     fn keep_states(&mut self, v: Vec<S>) {
         self.states.push(v);
     }
-
-    /// Keeps `v` for a later step.
-    fn keep_locals(&mut self, v: Vec<L>) {
-        self.locals.push(v);
-    }
 }
 
-/// The work vectors of two sweeps: the result, scratch states, and the first sweep's
-/// validated states.
-type SweepBuffers<'a, S, L> = (&'a mut Vec<S>, &'a mut Vec<S>, &'a mut Vec<L>);
+/// The work vectors of two sweeps: the result, and scratch states.
+type SweepBuffers<'a, S> = (&'a mut Vec<S>, &'a mut Vec<S>);
+
+/// What the validation of every cell of a frame tells the step that follows.
+///
+/// The validations keep no local states: each sweep converts its own line again, in the
+/// caches ([`LineLocals::Converted`]). At 700 × 300 cells a frame's local states were
+/// 54 MB, written by each validation and read back by the next sweep
+/// (`docs/performance.md`, change 28).
+#[derive(Debug, Clone, Copy)]
+struct Validated<T, L> {
+    /// The frame the states were validated in.
+    axis: Axis,
+    /// The largest `|u| + c` and `|v| + c` of the cells, in that frame.
+    speeds: (T, T),
+    /// One valid local state (to size line buffers with).
+    sample: L,
+}
+
+/// A thread's buffers for the conversion of one line: its local states, and the scratch
+/// of [`convert_all`].
+type LineScratch<L> = (Vec<L>, Vec<usize>, Vec<bool>);
+
+/// The failed cells (in order) and the largest speeds of the lines of a conversion, in
+/// line order.
+fn merge<T: Real>(lines: impl IntoIterator<Item = (Vec<usize>, (T, T))>) -> (Vec<usize>, (T, T)) {
+    lines.into_iter().fold(
+        (Vec::new(), (T::zero(), T::zero())),
+        |(mut failed, (a, b)), (f, (u, v))| {
+            failed.extend(f);
+            (failed, (a.max(u), b.max(v)))
+        },
+    )
+}
 
 /// The rows a [`PlaneSimulation`] stores: the whole grid, or in a distributed run its
 /// slab with [`HALO`] rows on each side that borders another slab.
@@ -263,13 +283,13 @@ pub struct PlaneSimulation<T: Real, M: Model<T>, R, X> {
     states: Vec<M::State>,
     time: T,
     steps: usize,
-    /// Validated local states of `states` in the frame of the next step's first sweep,
-    /// or `None` after `states_mut`.
-    cache: Option<(Axis, Vec<M::Local>)>,
+    /// The validation of `states` in the frame of the next step's first sweep, or
+    /// `None` after `states_mut`.
+    cache: Option<Validated<T, M::Local>>,
     safety: Safety,
     recoveries: usize,
     /// Grid-sized work vectors, recycled from step to step.
-    buffers: Buffers<M::State, M::Local>,
+    buffers: Buffers<M::State>,
 }
 
 impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
@@ -414,9 +434,8 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
         };
         sim.exchange_halos(&mut stored, Axis::X);
         sim.states = stored;
-        let locals = sim.run_in_pool(|s| s.validate_in(&s.states, Axis::X, T::zero()));
-        let locals = sim.agree(Axis::X, locals)?;
-        sim.cache = Some((Axis::X, locals));
+        let validated = sim.run_in_pool(|s| s.validate_in(&s.states, Axis::X, T::zero()));
+        sim.cache = Some(sim.agree(Axis::X, validated)?);
         Ok(sim)
     }
 
@@ -655,14 +674,14 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
         };
         let first = self.first_axis(restored.steps);
         let (states, time) = (&restored.states, restored.time);
-        let locals = self.run_in_pool(|s| s.validate_in(states, first, time));
-        let locals = self
-            .agree(first, locals)
+        let validated = self.run_in_pool(|s| s.validate_in(states, first, time));
+        let validated = self
+            .agree(first, validated)
             .map_err(|e| checkpoint::invalid_state(path, e))?;
         self.states = restored.states;
         self.time = restored.time;
         self.steps = restored.steps;
-        self.cache = Some((first, locals));
+        self.cache = Some(validated);
         Ok(restored.scene)
     }
 
@@ -723,19 +742,22 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
         }
     }
 
-    /// The local states of `states` (held in the `x`-frame) in the frame `axis`, or the
+    /// The validation of `states` (held in the `x`-frame) in the frame `axis`, or the
     /// first invalid cell.
-    fn validate_in(&self, states: &[M::State], axis: Axis, time: T) -> Result<Vec<M::Local>> {
-        let mut locals = Vec::new();
+    fn validate_in(
+        &self,
+        states: &[M::State],
+        axis: Axis,
+        time: T,
+    ) -> Result<Validated<T, M::Local>> {
         match axis {
-            Axis::X => self.validate(states, axis, time, &mut locals),
+            Axis::X => self.validate(states, axis, time),
             Axis::Y => {
                 let mut frame = Vec::new();
                 self.transform(states, Axis::X, &mut frame);
-                self.validate(&frame, axis, time, &mut locals)
+                self.validate(&frame, axis, time)
             }
         }
-        .map(|()| locals)
     }
 
     fn run_in_pool<V: Send>(&self, f: impl FnOnce(&Self) -> V + Send) -> V
@@ -771,17 +793,17 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
                 self.states = states;
             }
         }
-        let locals = match self.cache.take() {
-            Some((axis, l)) if axis == first => l,
+        let validated = match self.cache.take() {
+            Some(v) if v.axis == first => v,
             _ => {
-                let locals = self.validate_in(&self.states, first, self.time);
-                self.agree(first, locals)?
+                let validated = self.validate_in(&self.states, first, self.time);
+                self.agree(first, validated)?
             }
         };
-        let dt = match self.time_step(first, &locals, t_stop - self.time) {
+        let dt = match self.time_step(first, validated.speeds, t_stop - self.time) {
             Ok(dt) => dt,
             Err(e) => {
-                self.cache = Some((first, locals));
+                self.cache = Some(validated);
                 return Err(e);
             }
         };
@@ -791,19 +813,18 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
             self.time + dt
         };
         let result = match self.splitting {
-            Splitting::Alternating => self.alternating_step(first, &locals, dt, t_new),
-            Splitting::Averaged => self.averaged_step(&locals, dt, t_new),
+            Splitting::Alternating => self.alternating_step(first, &validated, dt, t_new),
+            Splitting::Averaged => self.averaged_step(&validated, dt, t_new),
         };
         match result {
             Ok(cache) => {
                 self.cache = Some(cache);
-                self.buffers.keep_locals(locals);
                 self.time = t_new;
                 self.steps += 1;
                 Ok(dt)
             }
             Err(e) => {
-                self.cache = Some((first, locals));
+                self.cache = Some(validated);
                 Err(e)
             }
         }
@@ -813,39 +834,29 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
     fn alternating_step(
         &mut self,
         first: Axis,
-        locals: &[M::Local],
+        validated: &Validated<T, M::Local>,
         dt: T,
         t_new: T,
-    ) -> Result<(Axis, Vec<M::Local>)> {
+    ) -> Result<Validated<T, M::Local>> {
         let second = first.other();
+        let sample = &validated.sample;
         let mut input = self.buffers.states();
         let mut out = self.buffers.states();
         let mut spare = self.buffers.states();
-        // The first sweep's validated states, then (overwritten) the step's result.
-        let mut validated = self.buffers.locals();
         let result = match first {
             Axis::X => self.two_sweeps(
                 first,
                 &self.states,
-                locals,
+                sample,
                 (dt, t_new),
-                (&mut out, &mut spare, &mut validated),
+                (&mut out, &mut spare),
             ),
             Axis::Y => {
                 self.transform(&self.states, Axis::X, &mut input);
-                self.two_sweeps(
-                    first,
-                    &input,
-                    locals,
-                    (dt, t_new),
-                    (&mut out, &mut spare, &mut validated),
-                )
+                self.two_sweeps(first, &input, sample, (dt, t_new), (&mut out, &mut spare))
             }
         }
-        .and_then(|()| {
-            let v = &mut validated;
-            self.relax_and_validate(&mut out, second, (dt, t_new), &locals[0], v)
-        });
+        .and_then(|()| self.relax_and_validate(&mut out, second, (dt, t_new), sample));
         if result.is_ok() {
             match second {
                 Axis::X => std::mem::swap(&mut self.states, &mut out),
@@ -859,103 +870,93 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
         for v in [input, out, spare] {
             self.buffers.keep_states(v);
         }
-        match result {
-            Ok(()) => Ok((second, validated)),
-            Err(e) => {
-                self.buffers.keep_locals(validated);
-                Err(e)
-            }
-        }
+        result
     }
 
     /// The mean of the orders `x, y` and `y, x` from the same states, then relaxed;
     /// commits it.
     fn averaged_step(
         &mut self,
-        locals_x: &[M::Local],
+        validated_x: &Validated<T, M::Local>,
         dt: T,
         t_new: T,
-    ) -> Result<(Axis, Vec<M::Local>)> {
+    ) -> Result<Validated<T, M::Local>> {
         // x then y: the result is held in the y frame (`xy`); y then x: in the x frame
         // (`yx`, where the mean is formed).
         let (mut frame_y, mut xy) = (self.buffers.states(), self.buffers.states());
         let (mut yx, mut spare) = (self.buffers.states(), self.buffers.states());
-        // The first sweep's validated states, then (overwritten) the step's result.
-        let (mut locals_y, mut validated) = (self.buffers.locals(), self.buffers.locals());
+        let sample = &validated_x.sample;
         let result = (|| {
             self.transform(&self.states, Axis::X, &mut frame_y);
-            let y = self.validate(&frame_y, Axis::Y, self.time, &mut locals_y);
+            let y = self.validate(&frame_y, Axis::Y, self.time);
             self.agree(Axis::Y, y)?;
             self.two_sweeps(
                 Axis::X,
                 &self.states,
-                locals_x,
+                sample,
                 (dt, t_new),
-                (&mut xy, &mut spare, &mut validated),
+                (&mut xy, &mut spare),
             )?;
             self.two_sweeps(
                 Axis::Y,
                 &frame_y,
-                &locals_y,
+                sample,
                 (dt, t_new),
-                (&mut yx, &mut spare, &mut validated),
+                (&mut yx, &mut spare),
             )?;
             self.transform(&xy, Axis::Y, &mut frame_y);
             let half = T::lit(0.5);
             yx.par_iter_mut()
                 .zip(frame_y.par_iter())
                 .for_each(|(b, a)| *b = (*a + *b) * half);
-            let v = &mut validated;
-            self.relax_and_validate(&mut yx, Axis::X, (dt, t_new), &locals_x[0], v)
+            self.relax_and_validate(&mut yx, Axis::X, (dt, t_new), sample)
         })();
         for v in [frame_y, xy, spare] {
             self.buffers.keep_states(v);
         }
-        self.buffers.keep_locals(locals_y);
         match result {
-            Ok(()) => {
+            Ok(validated) => {
                 let old = std::mem::replace(&mut self.states, yx);
                 self.buffers.keep_states(old);
-                Ok((Axis::X, validated))
+                Ok(validated)
             }
             Err(e) => {
                 self.buffers.keep_states(yx);
-                self.buffers.keep_locals(validated);
                 Err(e)
             }
         }
     }
 
     /// Sweeps in the frame `first` then in the other one, from `input` (held in frame
-    /// `first`, validated as `locals`); `out` receives the result in the other frame,
-    /// not yet relaxed; `swept` is scratch, and so is `validated` (the first sweep's
-    /// validated states). The step is `dt`, ending at `t_new`.
+    /// `first`, validated; `sample`: any valid local state); `out` receives the result
+    /// in the other frame, not yet relaxed; `swept` is scratch. The step is `dt`, ending
+    /// at `t_new`.
     fn two_sweeps(
         &self,
         first: Axis,
         input: &[M::State],
-        locals: &[M::Local],
+        sample: &M::Local,
         (dt, t_new): (T, T),
-        (out, swept, validated): SweepBuffers<'_, M::State, M::Local>,
+        (out, swept): SweepBuffers<'_, M::State>,
     ) -> Result<()> {
         let second = first.other();
         // `sweep_lines` overwrites every cell of its output, so the buffers are only
         // sized (once: they are kept from step to step), never copied into.
         swept.resize(input.len(), M::State::zeros());
-        self.sweep_lines(first, input, locals, swept, dt);
+        self.sweep_lines(first, input, sample, swept, dt);
         self.transform(swept, first, out);
-        let mid = self.validate_repairing(out, second, t_new, &locals[0], validated);
+        let mid = self.validate_repairing(out, second, t_new, sample);
         self.agree(second, mid)?;
         // The second sweep reads the first one's result from `swept` and writes `out`.
         std::mem::swap(swept, out);
         out.resize(swept.len(), M::State::zeros());
-        self.sweep_lines(second, swept, validated, out, dt);
+        self.sweep_lines(second, swept, sample, out, dt);
         Ok(())
     }
 
     /// The relaxations with `dt` (the step ending at `t_new`) on every cell of `states`
-    /// (held in frame `axis`), then the validated states into `out` (`filler`: any valid
-    /// local state).
+    /// (held in frame `axis`), then their validation (`sample`: any valid local state),
+    /// each line converted right after its relaxation, while it is in the caches.
     ///
     /// Every cell is relaxed, changed or not. The 1D driver remembers each cell's last
     /// relaxation ([`super::memo`]); in 2D, where that memo is two grid-sized arrays of
@@ -966,25 +967,39 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
         states: &mut [M::State],
         axis: Axis,
         (dt, t_new): (T, T),
-        filler: &M::Local,
-        out: &mut Vec<M::Local>,
-    ) -> Result<()> {
+        sample: &M::Local,
+    ) -> Result<Validated<T, M::Local>> {
         let (_, len) = self.lines(axis);
         let num = self.numerics();
-        let failure = states
+        let lines: Vec<_> = states
             .par_chunks_mut(len)
             .enumerate()
-            .filter_map(|(k, line)| relax(&num, line, dt).err().map(|(c, e)| (k, c, e)))
-            .min_by_key(|(k, c, _)| (*k, *c));
-        let failure = match failure {
-            Some((k, c, e)) => Err(self.locate(e, axis, k, c).at_time(t_new.to_f64_lossy())),
+            .map_init(LineScratch::default, |scratch, (k, line)| {
+                relax(&num, line, dt)
+                    .map(|()| self.convert_line(line, k * len, sample, scratch))
+                    .map_err(|(c, e)| Box::new((k, c, e)))
+            })
+            .collect();
+        let failure = lines
+            .iter()
+            .filter_map(|line| line.as_ref().err())
+            .min_by_key(|failure| (failure.0, failure.1));
+        let failure = match failure.map(|f| &**f) {
+            Some((k, c, e)) => {
+                let e = self.locate(e.clone(), axis, *k, *c);
+                Err(e.at_time(t_new.to_f64_lossy()))
+            }
             None => Ok(()),
         };
         self.agree(axis, failure.map_err(Error::from))?;
-        let valid = self
-            .convert(states, len, filler, out)
+        let (failed, speeds) = merge(lines.into_iter().flatten());
+        let valid = failed
             .is_empty()
-            .then_some(())
+            .then_some(Validated {
+                axis,
+                speeds,
+                sample: *sample,
+            })
             .ok_or_else(|| self.first_error(states, axis, t_new));
         self.agree(axis, valid)
     }
@@ -1092,23 +1107,36 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
 
     /// `out` = `states` (held in frame `from`) seen in the other frame: transposed and
     /// with the axes swapped. Line `c` of the new frame is cell `c` of every old line.
+    ///
+    /// The new lines are written [`TRANSPOSE_TILE`] at a time: each old line gives them
+    /// that many adjacent cells, read together. One new line at a time would read one
+    /// cell per old line, a whole old line apart: a new cache line, and on a large grid
+    /// a new page, for every cell (`docs/performance.md`, change 28).
     fn transform(&self, states: &[M::State], from: Axis, out: &mut Vec<M::State>) {
         let (lines, len) = self.lines(from);
         let model = &self.model;
         out.resize(states.len(), M::State::zeros());
-        out.par_chunks_mut(lines).enumerate().for_each(|(c, line)| {
-            for (k, cell) in line.iter_mut().enumerate() {
-                *cell = model.swap_axes(&states[c + len * k]);
-            }
-        });
+        out.par_chunks_mut((lines * TRANSPOSE_TILE).max(1))
+            .enumerate()
+            .for_each(|(tile, new_lines)| {
+                let first = tile * TRANSPOSE_TILE;
+                let width = new_lines.len() / lines;
+                for k in 0..lines {
+                    let old = &states[len * k + first..][..width];
+                    for (t, s) in old.iter().enumerate() {
+                        new_lines[t * lines + k] = model.swap_axes(s);
+                    }
+                }
+            });
     }
 
-    /// One sweep of every line of `input` (frame `axis`) into `out` (same layout).
+    /// One sweep of every line of `input` (frame `axis`, validated; `sample`: any
+    /// valid local state) into `out` (same layout).
     fn sweep_lines(
         &self,
         axis: Axis,
         input: &[M::State],
-        locals: &[M::Local],
+        sample: &M::Local,
         out: &mut [M::State],
         dt: T,
     ) {
@@ -1123,13 +1151,15 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
             Axis::X => None,
             Axis::Y => self.radii.as_deref(),
         };
+        let interior = LineLocals::Converted { filler: sample };
         out.par_chunks_mut(len)
-            .zip(input.par_chunks(len).zip(locals.par_chunks(len)))
-            .for_each_init(LineSweep::default, |line, (o, (s, l))| {
-                line.sweep(&num, s, l, boundaries, dt / dx);
+            .zip(input.par_chunks(len))
+            .for_each_init(LineSweep::default, |line, (o, s)| {
+                line.sweep(&num, s, interior, boundaries, dt / dx);
                 if let Some(r) = radii {
                     let mut next = std::mem::take(&mut line.next);
                     let flux = |j| line.mean_face_flux(j);
+                    let l = line.interior();
                     axisymmetric::add_sources(&self.model, &mut next, l, flux, r, dt);
                     line.next = next;
                 }
@@ -1149,29 +1179,24 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
     /// relaxations with a zero step first: the instantaneous ones (pressure
     /// equilibrium with the mixture EOS, the residual-solid reset, instantaneous
     /// plasticity) act, the finite-rate ones do not, and the total energy decides the
-    /// pressure. Admissible states are left alone. The local states are written into
-    /// `out` (`filler`: any valid local state).
+    /// pressure. Admissible states are left alone (`sample`: any valid local state).
     fn validate_repairing(
         &self,
         states: &mut [M::State],
         axis: Axis,
         time: T,
-        filler: &M::Local,
-        out: &mut Vec<M::Local>,
+        sample: &M::Local,
     ) -> Result<()> {
         let model = &self.model;
         let num = self.numerics();
         let (_, len) = self.lines(axis);
-        let failed = self.convert(states, len, filler, out);
+        let (failed, _) = self.convert(states, len, sample);
         let repaired = failed.into_iter().all(|i| {
             let mut fixed = states[i];
             relax(&num, std::slice::from_mut(&mut fixed), T::zero())
                 .map_err(|(_, e)| e)
                 .and_then(|()| model.local_of_state(&fixed))
-                .map(|l| {
-                    states[i] = fixed;
-                    out[i] = l;
-                })
+                .map(|_| states[i] = fixed)
                 .is_ok()
         });
         repaired
@@ -1179,56 +1204,69 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
             .ok_or_else(|| self.first_error(states, axis, time))
     }
 
-    /// The local states of `states` into `out`, in parallel chunks of `chunk` cells (a
-    /// line of the frame), each converted together ([`convert_all`]). Returns the cells
-    /// whose conversion failed, in order; their entries are unspecified. `out` is only
-    /// resized (`filler` for new entries): a recycled vector of the right length is not
-    /// filled first, which at 700 × 300 cells would be 54 MB written per validation.
+    /// Converts every cell of `states` to its local state, in parallel lines of `chunk`
+    /// cells, each converted together ([`convert_all`]) into a line-sized buffer of its
+    /// thread (`sample`: any valid local state, to size it with). Returns the cells whose
+    /// conversion failed, in order, and the largest `|u| + c` and `|v| + c` of the
+    /// others. Nothing grid-sized is written (`docs/performance.md`, change 28).
     fn convert(
         &self,
         states: &[M::State],
         chunk: usize,
-        filler: &M::Local,
-        out: &mut Vec<M::Local>,
-    ) -> Vec<usize> {
-        let model = &self.model;
-        out.resize(states.len(), *filler);
-        out.par_chunks_mut(chunk)
-            .zip(states.par_chunks(chunk))
+        sample: &M::Local,
+    ) -> (Vec<usize>, (T, T)) {
+        let lines: Vec<_> = states
+            .par_chunks(chunk)
             .enumerate()
-            .map_init(
-                || (Vec::new(), Vec::new()),
-                |scratch, (k, (o, s))| {
-                    convert_all(model, s, o, (&mut scratch.0, &mut scratch.1));
-                    let first = k * chunk;
-                    let failed = scratch.1.iter().enumerate().filter(|(_, good)| !**good);
-                    failed.map(|(i, _)| first + i).collect::<Vec<_>>()
-                },
-            )
-            .flatten_iter()
-            .collect()
+            .map_init(LineScratch::default, |scratch, (k, line)| {
+                self.convert_line(line, k * chunk, sample, scratch)
+            })
+            .collect();
+        merge(lines)
     }
 
-    /// The local states of `states` (held in frame `axis`) into `out`, or the first
-    /// invalid cell.
-    fn validate(
+    /// The conversion of one line of [`PlaneSimulation::convert`], whose first cell is
+    /// cell `first` of the frame: the failed cells and the largest speeds of the others.
+    fn convert_line(
         &self,
-        states: &[M::State],
-        axis: Axis,
-        time: T,
-        out: &mut Vec<M::Local>,
-    ) -> Result<()> {
+        line: &[M::State],
+        first: usize,
+        sample: &M::Local,
+        (locals, at, ok): &mut LineScratch<M::Local>,
+    ) -> (Vec<usize>, (T, T)) {
+        let model = &self.model;
+        locals.resize(line.len(), *sample);
+        convert_all(model, line, locals, (at, ok));
+        let mut failed = Vec::new();
+        let mut speeds = (T::zero(), T::zero());
+        for (i, (l, &good)) in locals.iter().zip(ok.iter()).enumerate() {
+            if good {
+                let m = model.mechanics(l);
+                speeds.0 = speeds.0.max(m.u.abs() + m.sound_speed);
+                speeds.1 = speeds.1.max(m.v.abs() + m.sound_speed);
+            } else {
+                failed.push(first + i);
+            }
+        }
+        (failed, speeds)
+    }
+
+    /// The validation of `states` (held in frame `axis`), or the first invalid cell.
+    fn validate(&self, states: &[M::State], axis: Axis, time: T) -> Result<Validated<T, M::Local>> {
         let error = || self.first_error(states, axis, time);
-        let Some(first) = states.first() else {
-            out.clear();
-            return Ok(());
-        };
-        // A valid local state to size `out` with (every entry is overwritten when all are
-        // valid): the first cell's.
-        let filler = self.model.local_of_state(first).map_err(|_| error())?;
+        // A valid local state to size line buffers with: the first cell's.
+        let first = states.first().ok_or_else(error)?;
+        let sample = self.model.local_of_state(first).map_err(|_| error())?;
         let (_, len) = self.lines(axis);
-        let failed = self.convert(states, len, &filler, out);
-        failed.is_empty().then_some(()).ok_or_else(error)
+        let (failed, speeds) = self.convert(states, len, &sample);
+        failed
+            .is_empty()
+            .then_some(Validated {
+                axis,
+                speeds,
+                sample,
+            })
+            .ok_or_else(error)
     }
 
     /// The error of the first invalid cell in line order (deterministic whichever thread
@@ -1250,18 +1288,9 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
             .into()
     }
 
-    fn time_step(&self, axis: Axis, locals: &[M::Local], dt_max: T) -> Result<T> {
-        let model = &self.model;
-        let (normal, tangential) = locals
-            .par_iter()
-            .map(|l| {
-                let m = model.mechanics(l);
-                (m.u.abs() + m.sound_speed, m.v.abs() + m.sound_speed)
-            })
-            .reduce(
-                || (T::zero(), T::zero()),
-                |a, b| (a.0.max(b.0), a.1.max(b.1)),
-            );
+    /// The step for the largest speeds `(|u| + c, |v| + c)` of the cells of this rank in
+    /// frame `axis` (those of [`Validated`]).
+    fn time_step(&self, axis: Axis, (normal, tangential): (T, T), dt_max: T) -> Result<T> {
         // The largest speeds of all ranks (a maximum is exact in any order).
         let (normal, tangential) = match &self.slab {
             None => (normal, tangential),
@@ -1408,9 +1437,8 @@ mod tests {
 
     /// After the first sweep, a cell whose residual gas was predicted below its pressure
     /// floor (a negative gas energy, so a negative air pressure) is repaired by the
-    /// instantaneous relaxations: it becomes admissible, keeps its mass, momentum and
-    /// total energy, and takes the local state of the repaired state; every other cell
-    /// is left alone and takes its own local state. A cell that no relaxation can
+    /// instantaneous relaxations: it becomes admissible and keeps its mass, momentum and
+    /// total energy; every other cell is left alone. A cell that no relaxation can
     /// repair (a negative solid mass) is reported by its grid indices.
     #[test]
     fn inadmissible_cells_after_the_first_sweep_are_repaired_or_named() {
@@ -1423,12 +1451,10 @@ mod tests {
         let mut states = good.clone();
         states[late][12] = -states[late][12];
         assert!(model.local_of_state(&states[late]).is_err());
-        let mut out = Vec::new();
-        sim.validate_repairing(&mut states, Axis::X, 0.0, &filler, &mut out)
+        sim.validate_repairing(&mut states, Axis::X, 0.0, &filler)
             .unwrap();
-        assert_eq!(out.len(), good.len());
-        for (c, (s, l)) in states.iter().zip(&out).enumerate() {
-            assert_eq!(*l, model.local_of_state(s).unwrap(), "cell {c}");
+        for (c, s) in states.iter().enumerate() {
+            assert!(model.local_of_state(s).is_ok(), "cell {c}");
             if c != late {
                 assert_eq!(*s, good[c], "cell {c}");
             }
@@ -1446,7 +1472,7 @@ mod tests {
             states[repairable][12] = -states[repairable][12];
             states[unrepairable][0] = -1.0;
             let e = sim
-                .validate_repairing(&mut states, Axis::X, 1e-6, &filler, &mut out)
+                .validate_repairing(&mut states, Axis::X, 1e-6, &filler)
                 .unwrap_err();
             let Error::NonPhysicalState(e) = e else {
                 panic!("not a state error: {e}");

@@ -155,7 +155,8 @@ impl<T: Real, M: Model<T>, A: Relaxation<T, M>, B: Relaxation<T, M>> Relaxation<
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::{Euler, SolidFluid, varied_states};
+    use crate::eos::HydroEos;
+    use crate::model::{Euler, SolidFluid, TwoFluid, varied_states};
     use crate::scheme::isa::widest;
     use crate::{Solid, presets};
     use nalgebra::SVector;
@@ -191,8 +192,51 @@ mod tests {
         (out, outcome.err().map(|(i, e)| (i, e.to_string())))
     }
 
-    fn bits(s: &SVector<f64, 13>) -> [u64; 13] {
+    fn bits<const N: usize>(s: &SVector<f64, N>) -> [u64; N] {
         s.data.0[0].map(f64::to_bits)
+    }
+
+    /// Checks that `relax_at` of `x` gives, cell by cell, the bits and the failures of
+    /// `relax` (`fails`: whether `x` rejects some of `states`): on the cells `relax`
+    /// relaxes, all together, then on all of them (the first failure in the order of
+    /// `at`, and the cells before it relaxed alike), on AVX2 and on baseline code.
+    fn check_batched<const N: usize, M, X>(
+        x: &X,
+        model: &M,
+        states: &[SVector<f64, N>],
+        at: &[usize],
+        fails: bool,
+    ) where
+        M: Model<f64, State = SVector<f64, N>>,
+        X: Relaxation<f64, M>,
+    {
+        let good: Vec<usize> = at
+            .iter()
+            .copied()
+            .filter(|&i| x.relax(model, &mut states[i].clone(), 1e-9).is_ok())
+            .collect();
+        let rejected = at.len() - good.len();
+        assert!(
+            good.len() > 30 && (rejected > 10) == fails,
+            "{x:?}: {rejected}"
+        );
+        let (reference, none) = cell_by_cell(x, model, states, &good);
+        assert!(none.is_none());
+        let (with_failure, failure) = cell_by_cell(x, model, states, at);
+        let failed = failure.as_ref().map_or(usize::MAX, |f| f.0);
+        let before = &at[..at.iter().position(|&i| i == failed).unwrap_or(at.len())];
+        for avx2 in [true, false] {
+            let (relaxed, none) = batched(x, model, states, &good, avx2);
+            assert_eq!(none, None);
+            for i in 0..states.len() {
+                assert_eq!(bits(&relaxed[i]), bits(&reference[i]), "{x:?}, cell {i}");
+            }
+            let (relaxed, first) = batched(x, model, states, at, avx2);
+            assert_eq!(first, failure, "{x:?}");
+            for &i in before {
+                assert_eq!(bits(&relaxed[i]), bits(&with_failure[i]), "{x:?}, cell {i}");
+            }
+        }
     }
 
     /// Each batched relaxation of the solid–fluid model gives, cell by cell, the bits
@@ -205,61 +249,18 @@ mod tests {
         let model = SolidFluid::new(cu, presets::air());
         let states = varied_states(&model);
         let at: Vec<usize> = (0..states.len()).rev().filter(|i| i % 2 == 0).collect();
-        // `fails`: whether `x` rejects some of the states (the reset accepts any).
-        fn check<X: Relaxation<f64, SolidFluid>>(
-            x: &X,
-            model: &SolidFluid,
-            states: &[SVector<f64, 13>],
-            at: &[usize],
-            fails: bool,
-        ) {
-            // The cells `relax` relaxes, all together, then all of them: the first
-            // failure in the order of `at`, and the cells before it relaxed alike.
-            let good: Vec<usize> = at
-                .iter()
-                .copied()
-                .filter(|&i| x.relax(model, &mut states[i].clone(), 1e-9).is_ok())
-                .collect();
-            let rejected = at.len() - good.len();
-            assert!(
-                good.len() > 30 && (rejected > 10) == fails,
-                "{x:?}: {rejected}"
-            );
-            let (reference, none) = cell_by_cell(x, model, states, &good);
-            assert!(none.is_none());
-            let (with_failure, failure) = cell_by_cell(x, model, states, at);
-            let failed = failure.as_ref().map_or(usize::MAX, |f| f.0);
-            let before = &at[..at.iter().position(|&i| i == failed).unwrap_or(at.len())];
-            for avx2 in [true, false] {
-                let (relaxed, none) = batched(x, model, states, &good, avx2);
-                assert_eq!(none, None);
-                for i in 0..states.len() {
-                    assert_eq!(bits(&relaxed[i]), bits(&reference[i]), "{x:?}, cell {i}");
-                }
-                let (relaxed, first) = batched(x, model, states, at, avx2);
-                assert_eq!(first, failure, "{x:?}");
-                for &i in before {
-                    assert_eq!(bits(&relaxed[i]), bits(&with_failure[i]), "{x:?}, cell {i}");
-                }
-            }
-        }
         // The impact scenes' reset, and one that also resets the mixed cells.
         for alpha_max in [0.01, 0.6] {
-            check(
-                &ResidualSolidReset { alpha_max },
-                &model,
-                &states,
-                &at,
-                false,
-            );
+            let reset = ResidualSolidReset { alpha_max };
+            check_batched(&reset, &model, &states, &at, false);
         }
-        check(&PressureRelaxation::default(), &model, &states, &at, true);
-        check(&impact_relaxations(), &model, &states, &at, true);
+        check_batched(&PressureRelaxation::default(), &model, &states, &at, true);
+        check_batched(&impact_relaxations(), &model, &states, &at, true);
         // Newton's method has no batched path: the same through `relax_each`.
         let newton = PressureRelaxation {
             method: EquilibriumMethod::Newton,
         };
-        check(&newton, &model, &states, &at, true);
+        check_batched(&newton, &model, &states, &at, true);
         // The relaxations acted: cobases reset, volume fractions moved.
         let x = impact_relaxations();
         let good: Vec<usize> = (0..states.len())
@@ -271,6 +272,48 @@ mod tests {
             .filter(|&&i| relaxed[i][7] == 0.0 && states[i][7] != 0.0);
         let moved = good.iter().filter(|&&i| relaxed[i][5] != states[i][5]);
         assert!(reset.count() > 20 && moved.count() > 60);
+    }
+
+    /// The batched pressure relaxation of the two-fluid model gives the bits and the
+    /// failures of `relax`, on water–air cells of every kind: either phase pure or
+    /// residual, out of pressure equilibrium, and inadmissible ones (each check of
+    /// `relax` failed somewhere, a phase energy below its floor).
+    #[test]
+    fn batched_two_fluid_relaxation_gives_the_scalar_bits() {
+        let (water, air) = (presets::water(), presets::air());
+        let eos = [*water.eos(), *air.eos()];
+        let model = TwoFluid::new(eos[0], eos[1]);
+        let states: Vec<SVector<f64, 8>> = (0..150)
+            .map(|i| {
+                let x = i as f64 / 150.0;
+                let wave = (23.0 * x).sin();
+                let alpha = [1.0 - 1e-6, 1e-6, 0.5 + 0.4 * wave][i % 3];
+                let rho = [1000.0 * (1.0 + 0.01 * wave), 1.2 * (1.0 + 0.5 * wave)];
+                let p = [1e5 + 1e8 * wave.abs(), 1e5 + 3e4 * wave.abs()];
+                let (u, v) = (100.0 * wave, 20.0 * (5.0 * x).cos());
+                let alphas = [alpha, 1.0 - alpha];
+                let m = [0, 1].map(|k| alphas[k] * rho[k]);
+                let e = [0, 1].map(|k| m[k] * eos[k].internal_energy(rho[k], p[k]));
+                let total = e[0] + e[1] + 0.5 * (m[0] + m[1]) * (u * u + v * v);
+                let (ru, rv) = ((m[0] + m[1]) * u, (m[0] + m[1]) * v);
+                let mut s = SVector::from([m[0], m[1], ru, rv, total, alpha, e[0], e[1]]);
+                match i % 11 {
+                    3 => s[5] = 1.5,
+                    5 => s[0] = -s[0],
+                    7 => s[6] = -1e20 * s[0],
+                    8 => s[2] = f64::NAN,
+                    9 => s[1] = f64::INFINITY,
+                    _ => {}
+                }
+                s
+            })
+            .collect();
+        let at: Vec<usize> = (0..states.len()).rev().filter(|i| i % 2 == 0).collect();
+        check_batched(&PressureRelaxation::default(), &model, &states, &at, true);
+        let newton = PressureRelaxation {
+            method: EquilibriumMethod::Newton,
+        };
+        check_batched(&newton, &model, &states, &at, true);
     }
 
     /// A relaxation of the Euler model that fails at the cells whose density is `bad`.

@@ -9,6 +9,7 @@ use crate::mixture::{
     equilibrate_two_stiffened_gases_test, mixture_pressure,
 };
 use crate::model::{Model, SolidFluid, TwoFluid, check_fraction, check_positive};
+use crate::real::all_finite;
 use crate::shear::ShearEnergy;
 use crate::{Error, Real, StateError};
 use nalgebra::SVector;
@@ -337,6 +338,34 @@ fn set_solid_fluid<T: Real>(s: &mut SVector<T, 13>, ee: T, (alpha, [es, eg]): (T
     s[12] = eg;
 }
 
+/// The inputs of [`relax_two_phases`] for a two-fluid cell `s`: the phases' EOS, the
+/// predicted phase pressures and the internal energy per unit volume `rho E - rho
+/// |v|^2/2`.
+#[inline(always)]
+fn two_fluid_inputs<T: Real>(
+    model: &TwoFluid<StiffenedGas<T>>,
+    s: &SVector<T, 8>,
+) -> ([StiffenedGas<T>; 2], [T; 2], T) {
+    let eos = *model.eos();
+    let (r1, r2) = (s[0] / s[5], s[1] / (T::one() - s[5]));
+    let predicted = [
+        eos[0].pressure(r1, s[6] / s[0]),
+        eos[1].pressure(r2, s[7] / s[1]),
+    ];
+    let rho = s[0] + s[1];
+    let kinetic = T::lit(0.5) * (s[2] * s[2] + s[3] * s[3]) / rho;
+    (eos, predicted, s[4] - kinetic)
+}
+
+/// Writes the relaxed volume fraction and phase energies of [`relax_two_phases`] into
+/// two-fluid state `s`.
+#[inline(always)]
+fn set_two_fluid<T: Real>(s: &mut SVector<T, 8>, (alpha, [e1, e2]): (T, [T; 2])) {
+    s[5] = alpha;
+    s[6] = e1;
+    s[7] = e2;
+}
+
 impl<T: Real> Relaxation<T, TwoFluid<StiffenedGas<T>>> for PressureRelaxation {
     fn relax(
         &self,
@@ -347,20 +376,59 @@ impl<T: Real> Relaxation<T, TwoFluid<StiffenedGas<T>>> for PressureRelaxation {
         check_fraction("alpha1", s[5])?;
         check_positive("alpha1_rho1", s[0])?;
         check_positive("alpha2_rho2", s[1])?;
-        let eos = *model.eos();
-        let (r1, r2) = (s[0] / s[5], s[1] / (T::one() - s[5]));
-        let predicted = [
-            eos[0].pressure(r1, s[6] / s[0]),
-            eos[1].pressure(r2, s[7] / s[1]),
-        ];
-        let rho = s[0] + s[1];
-        let kinetic = T::lit(0.5) * (s[2] * s[2] + s[3] * s[3]) / rho;
-        let (alpha, [e1, e2]) =
-            relax_two_phases(self, eos, s[5], [s[0], s[1]], predicted, s[4] - kinetic)?;
-        s[5] = alpha;
-        s[6] = e1;
-        s[7] = e2;
+        let (eos, predicted, rho_e) = two_fluid_inputs(model, s);
+        let relaxed = relax_two_phases(self, eos, s[5], [s[0], s[1]], predicted, rho_e)?;
+        set_two_fluid(s, relaxed);
         Ok(())
+    }
+
+    /// With the closed-form method, the cells in blocks of 32, transposed into columns,
+    /// as for the solid–fluid model: the common path of `relax` (the checks passed,
+    /// admissible predicted pressures, (56) solved, an admissible mixture pressure)
+    /// for every cell without branches, and `relax` itself for every cell off it.
+    #[inline(always)]
+    fn relax_at(
+        &self,
+        model: &TwoFluid<StiffenedGas<T>>,
+        states: &mut [SVector<T, 8>],
+        at: &[usize],
+        dt: T,
+    ) -> Result<(), (usize, StateError)> {
+        if self.method != EquilibriumMethod::ClosedForm {
+            return relax_each(self, model, states, at, dt);
+        }
+        in_blocks(
+            at,
+            states,
+            #[inline(always)]
+            |states, i| states[i].data.0[0],
+            #[inline(always)]
+            |x| {
+                let s = SVector::from(x);
+                let z = T::zero();
+                // The checks of `relax`, as one test.
+                let valid = (s[5] > z)
+                    & (s[5] < T::one())
+                    & (s[0] > z)
+                    & (s[1] > z)
+                    & all_finite([s[0], s[1]]);
+                let (eos, predicted, rho_e) = two_fluid_inputs(model, &s);
+                let (relaxed, direct) =
+                    relax_two_phases_directly(eos, s[5], [s[0], s[1]], predicted, rho_e);
+                let mut out = s;
+                set_two_fluid(&mut out, relaxed);
+                ([out[5], out[6], out[7]], valid & direct)
+            },
+            #[inline(always)]
+            |states, i, outcome| match outcome {
+                Some([alpha, e1, e2]) => {
+                    let s = &mut states[i];
+                    (s[5], s[6], s[7]) = (alpha, e1, e2);
+                    Ok(())
+                }
+                None => self.relax(model, &mut states[i], dt).map_err(|e| (i, e)),
+            },
+        )
     }
 
     /// The equilibrium does not depend on the step.

@@ -43,9 +43,9 @@ pub(crate) enum LineLocals<'a, L> {
     /// Converted from the line's states by the sweep, all together
     /// ([`Model::local_of_state_at`]), into its own extended line (2D, whose validations
     /// keep no local states: at 700 × 300 cells those were 54 MB written per validation
-    /// and read again by the sweep, `docs/performance.md`, change 28). The caller has
-    /// validated the states, so every conversion succeeds; `filler` is any valid local
-    /// state, to size the buffer with.
+    /// and read again by the sweep, `docs/performance.md`, change 28). `filler` is any
+    /// valid local state, to size the buffer with. A cell whose conversion fails is
+    /// named by [`LineSweep::unconverted`]; the sweep's results are then meaningless.
     Converted {
         /// Any valid local state.
         filler: &'a L,
@@ -181,6 +181,16 @@ impl<T: Real, M: Model<T>> LineSweep<T, M> {
         (self.faces[i].right.flux + self.faces[i + 1].left.flux) * T::lit(0.5)
     }
 
+    /// The cells of the last sweep's line whose conversion failed
+    /// ([`LineLocals::Converted`]), in order.
+    pub(crate) fn unconverted(&self) -> impl Iterator<Item = usize> + '_ {
+        let ok = &self.converting.1;
+        ok.iter()
+            .enumerate()
+            .filter(|(_, good)| !**good)
+            .map(|(c, _)| c)
+    }
+
     /// The local states of the last sweep's line (without its ghosts).
     pub(crate) fn interior(&self) -> &[M::Local] {
         &self.locals[GHOSTS..self.locals.len() - GHOSTS]
@@ -218,12 +228,12 @@ impl<T: Real, M: Model<T>> LineSweep<T, M> {
             LineLocals::Given(given) => {
                 self.locals.resize(extended, given[0]);
                 self.locals[lo..hi].copy_from_slice(given);
+                self.converting.1.clear();
             }
             LineLocals::Converted { filler } => {
                 self.locals.resize(extended, *filler);
                 let (at, ok) = &mut self.converting;
                 convert_all(model, states, &mut self.locals[lo..hi], (at, ok));
-                debug_assert!(ok.iter().all(|&good| good), "a validated state failed");
             }
         }
         let locals = &mut self.locals;

@@ -781,17 +781,13 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
 
     fn advance_in_pool(&mut self, t_stop: T) -> Result<T> {
         let first = self.first_axis(self.steps);
-        if let Some(slab) = &self.slab {
-            // States changed through `states_mut` on some rank: every rank refreshes its
-            // halos and validates again.
-            let stale = [u8::from(self.cache.is_none())];
-            let all = slab.decomposition.communicator().all_gather(&stale);
-            if all.iter().any(|b| b.first() == Some(&1)) {
-                self.cache = None;
-                let mut states = std::mem::take(&mut self.states);
-                self.exchange_halos(&mut states, Axis::X);
-                self.states = states;
-            }
+        // States changed through `states_mut` on some rank: every rank refreshes its
+        // halos and validates again.
+        if self.slab.is_some() && self.on_any_rank(self.cache.is_none()) {
+            self.cache = None;
+            let mut states = std::mem::take(&mut self.states);
+            self.exchange_halos(&mut states, Axis::X);
+            self.states = states;
         }
         let validated = match self.cache.take() {
             Some(v) if v.axis == first => v,
@@ -943,15 +939,44 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
         // `sweep_lines` overwrites every cell of its output, so the buffers are only
         // sized (once: they are kept from step to step), never copied into.
         swept.resize(input.len(), M::State::zeros());
-        self.sweep_lines(first, input, sample, swept, dt);
+        let unconverted = self.sweep_lines(first, input, sample, swept, dt);
+        debug_assert!(
+            unconverted.is_empty(),
+            "a validated state failed to convert"
+        );
         self.transform(swept, first, out);
-        let mid = self.validate_repairing(out, second, t_new, sample);
-        self.agree(second, mid)?;
         // The second sweep reads the first one's result from `swept` and writes `out`.
         std::mem::swap(swept, out);
         out.resize(swept.len(), M::State::zeros());
-        self.sweep_lines(second, swept, sample, out, dt);
+        // Its conversions of its lines validate the first sweep's result: the cells
+        // that fail are repaired, and the lines swept again (on every rank, if any rank
+        // repaired a cell: the sweep exchanges halos).
+        let failed = self.sweep_lines(second, swept, sample, out, dt);
+        let repaired = !failed.is_empty();
+        let mid = match repaired {
+            true => self.repair(swept, second, t_new, failed),
+            false => Ok(()),
+        };
+        self.agree(second, mid)?;
+        if self.on_any_rank(repaired) {
+            self.sweep_lines(second, swept, sample, out, dt);
+        }
         Ok(())
+    }
+
+    /// Whether `flag` holds on this rank or on any other of a distributed run.
+    /// Collective.
+    fn on_any_rank(&self, flag: bool) -> bool {
+        match &self.slab {
+            None => flag,
+            Some(slab) => {
+                let all = slab
+                    .decomposition
+                    .communicator()
+                    .all_gather(&[u8::from(flag)]);
+                all.iter().any(|b| b.first() == Some(&1))
+            }
+        }
     }
 
     /// The relaxations with `dt` (the step ending at `t_new`) on every cell of `states`
@@ -1130,8 +1155,9 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
             });
     }
 
-    /// One sweep of every line of `input` (frame `axis`, validated; `sample`: any
-    /// valid local state) into `out` (same layout).
+    /// One sweep of every line of `input` (frame `axis`; `sample`: any valid local
+    /// state) into `out` (same layout). Returns the cells of `input` that do not convert
+    /// to local states, in order (their lines' results are meaningless).
     fn sweep_lines(
         &self,
         axis: Axis,
@@ -1139,7 +1165,7 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
         sample: &M::Local,
         out: &mut [M::State],
         dt: T,
-    ) {
+    ) -> Vec<usize> {
         let (_, len) = self.lines(axis);
         let (dx, boundaries) = match axis {
             Axis::X => (self.grid.x.dx(), self.boundaries.x),
@@ -1152,9 +1178,11 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
             Axis::Y => self.radii.as_deref(),
         };
         let interior = LineLocals::Converted { filler: sample };
-        out.par_chunks_mut(len)
+        let unconverted = out
+            .par_chunks_mut(len)
             .zip(input.par_chunks(len))
-            .for_each_init(LineSweep::default, |line, (o, s)| {
+            .enumerate()
+            .map_init(LineSweep::default, |line, (k, (o, s))| {
                 line.sweep(&num, s, interior, boundaries, dt / dx);
                 if let Some(r) = radii {
                     let mut next = std::mem::take(&mut line.next);
@@ -1164,33 +1192,36 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
                     line.next = next;
                 }
                 o.copy_from_slice(&line.next);
-            });
+                line.unconverted().map(|c| k * len + c).collect::<Vec<_>>()
+            })
+            .flatten_iter()
+            .collect();
         // The ends of the radial lines of a slab are halo cells of wrong states now: the
         // neighbours' own rows replace them. (An `x`-sweep computes the halo rows as
         // their owners do: its lines are whole rows.)
         if axis == Axis::Y {
             self.exchange_halos(out, axis);
         }
+        unconverted
     }
 
-    /// The states after the first sweep, validated; a state whose phase data are not
-    /// admissible (a residual phase's predicted energy below its pressure floor, which
-    /// in 1D the relaxations right after the step would repair) is given the
-    /// relaxations with a zero step first: the instantaneous ones (pressure
-    /// equilibrium with the mixture EOS, the residual-solid reset, instantaneous
-    /// plasticity) act, the finite-rate ones do not, and the total energy decides the
-    /// pressure. Admissible states are left alone (`sample`: any valid local state).
-    fn validate_repairing(
+    /// Repairs the cells `failed` (in order) of the states after the first sweep (held
+    /// in frame `axis`), which do not convert to local states: a state whose phase data
+    /// are not admissible (a residual phase's predicted energy below its pressure floor,
+    /// which in 1D the relaxations right after the step would repair) is given the
+    /// relaxations with a zero step: the instantaneous ones (pressure equilibrium with
+    /// the mixture EOS, the residual-solid reset, instantaneous plasticity) act, the
+    /// finite-rate ones do not, and the total energy decides the pressure. The first cell
+    /// they do not make valid is the error.
+    fn repair(
         &self,
         states: &mut [M::State],
         axis: Axis,
         time: T,
-        sample: &M::Local,
+        failed: Vec<usize>,
     ) -> Result<()> {
         let model = &self.model;
         let num = self.numerics();
-        let (_, len) = self.lines(axis);
-        let (failed, _) = self.convert(states, len, sample);
         let repaired = failed.into_iter().all(|i| {
             let mut fixed = states[i];
             relax(&num, std::slice::from_mut(&mut fixed), T::zero())
@@ -1451,8 +1482,11 @@ mod tests {
         let mut states = good.clone();
         states[late][12] = -states[late][12];
         assert!(model.local_of_state(&states[late]).is_err());
-        sim.validate_repairing(&mut states, Axis::X, 0.0, &filler)
-            .unwrap();
+        let repair = |states: &mut Vec<_>, time| {
+            let (failed, _) = sim.convert(states, 8, &filler);
+            sim.repair(states, Axis::X, time, failed)
+        };
+        repair(&mut states, 0.0).unwrap();
         for (c, s) in states.iter().enumerate() {
             assert!(model.local_of_state(s).is_ok(), "cell {c}");
             if c != late {
@@ -1471,9 +1505,7 @@ mod tests {
             let mut states = good.clone();
             states[repairable][12] = -states[repairable][12];
             states[unrepairable][0] = -1.0;
-            let e = sim
-                .validate_repairing(&mut states, Axis::X, 1e-6, &filler)
-                .unwrap_err();
+            let e = repair(&mut states, 1e-6).unwrap_err();
             let Error::NonPhysicalState(e) = e else {
                 panic!("not a state error: {e}");
             };

@@ -15,8 +15,10 @@ pub use plastic::{
 pub use pressure::{EquilibriumMethod, PressureRelaxation};
 pub use reset::ResidualSolidReset;
 
+use crate::blocks::in_blocks;
 use crate::model::Model;
 use crate::{Real, StateError};
+use nalgebra::SVector;
 
 /// The relaxations of the paper's impact scenes, in the order they act after each step
 /// (model spec §7.1): the residual-solid reset, the plastic relaxation, then the stiff
@@ -99,20 +101,47 @@ pub(crate) fn relax_each<T: Real, M: Model<T>, X: Relaxation<T, M>>(
     Ok(())
 }
 
+/// [`Relaxation::relax_at`] for a model whose states are `N`-vectors, in blocks of
+/// columns ([`crate::blocks`]): `kernel(state)` gives the new values of the components
+/// `written` and whether the cell is on the operator's common path (computed without
+/// branches, vectorized); `relax` redoes every cell off that path.
+#[inline(always)]
+pub(crate) fn relax_in_blocks<T, M, X, const N: usize, const K: usize>(
+    relaxation: &X,
+    (model, states, at, dt): (&M, &mut [SVector<T, N>], &[usize], T),
+    written: [usize; K],
+    kernel: impl Fn(SVector<T, N>) -> ([T; K], bool),
+) -> Result<(), (usize, StateError)>
+where
+    T: Real,
+    M: Model<T, State = SVector<T, N>>,
+    X: Relaxation<T, M>,
+{
+    in_blocks(
+        at,
+        states,
+        #[inline(always)]
+        |states, i| states[i].data.0[0],
+        #[inline(always)]
+        |x| kernel(SVector::from(x)),
+        #[inline(always)]
+        |states, i, outcome| match outcome {
+            Some(values) => {
+                for (&k, v) in written.iter().zip(values) {
+                    states[i][k] = v;
+                }
+                Ok(())
+            }
+            None => relaxation
+                .relax(model, &mut states[i], dt)
+                .map_err(|e| (i, e)),
+        },
+    )
+}
+
 impl<T: Real, M: Model<T>> Relaxation<T, M> for () {
     #[inline]
     fn relax(&self, _model: &M, _state: &mut M::State, _dt: T) -> Result<(), StateError> {
-        Ok(())
-    }
-
-    #[inline(always)]
-    fn relax_at(
-        &self,
-        _model: &M,
-        _states: &mut [M::State],
-        _at: &[usize],
-        _dt: T,
-    ) -> Result<(), (usize, StateError)> {
         Ok(())
     }
 

@@ -1,8 +1,7 @@
 //! Stiff pressure relaxation with the mixture-EOS reinitialisation (paper §5.4; model
 //! spec §6).
 
-use super::{Relaxation, relax_each};
-use crate::blocks::in_blocks;
+use super::{Relaxation, relax_each, relax_in_blocks};
 use crate::eos::{HydroEos, StiffenedGas};
 use crate::mixture::{
     Equilibrium, Phase, equilibrate, equilibrate_two_stiffened_gases,
@@ -265,37 +264,22 @@ impl<T: Real, S: ShearEnergy<T>> Relaxation<T, SolidFluid<T, StiffenedGas<T>, S>
         if self.method != EquilibriumMethod::ClosedForm {
             return relax_each(self, model, states, at, dt);
         }
-        in_blocks(
-            at,
-            states,
+        let cells = (model, states, at, dt);
+        relax_in_blocks(
+            self,
+            cells,
+            [5, 11, 12],
             #[inline(always)]
-            |states, i| states[i].data.0[0],
-            #[inline(always)]
-            |x| {
-                let s = SVector::from(x);
+            |s| {
                 let (w, valid) = SolidFluid::<T, StiffenedGas<T>, S>::unpressured_test(&s);
-                let (ee, exact) =
-                    model
-                        .solid()
-                        .shear()
-                        .plane_specific_energy_branchless(
-                            &SolidFluid::<T, StiffenedGas<T>, S>::finger_of_state(&s),
-                        );
+                let g = SolidFluid::<T, StiffenedGas<T>, S>::finger_of_state(&s);
+                let (ee, exact) = model.solid().shear().plane_specific_energy_branchless(&g);
                 let (eos, predicted, rho_e_hydro) = solid_fluid_inputs(model, &s, &w, ee);
                 let (relaxed, direct) =
                     relax_two_phases_directly(eos, s[5], [s[0], s[1]], predicted, rho_e_hydro);
                 let mut out = s;
                 set_solid_fluid(&mut out, ee, relaxed);
                 ([out[5], out[11], out[12]], valid & exact & direct)
-            },
-            #[inline(always)]
-            |states, i, outcome| match outcome {
-                Some([alpha, es, eg]) => {
-                    let s = &mut states[i];
-                    (s[5], s[11], s[12]) = (alpha, es, eg);
-                    Ok(())
-                }
-                None => self.relax(model, &mut states[i], dt).map_err(|e| (i, e)),
             },
         )
     }
@@ -397,14 +381,13 @@ impl<T: Real> Relaxation<T, TwoFluid<StiffenedGas<T>>> for PressureRelaxation {
         if self.method != EquilibriumMethod::ClosedForm {
             return relax_each(self, model, states, at, dt);
         }
-        in_blocks(
-            at,
-            states,
+        let cells = (model, states, at, dt);
+        relax_in_blocks(
+            self,
+            cells,
+            [5, 6, 7],
             #[inline(always)]
-            |states, i| states[i].data.0[0],
-            #[inline(always)]
-            |x| {
-                let s = SVector::from(x);
+            |s| {
                 let z = T::zero();
                 // The checks of `relax`, as one test.
                 let valid = (s[5] > z)
@@ -418,15 +401,6 @@ impl<T: Real> Relaxation<T, TwoFluid<StiffenedGas<T>>> for PressureRelaxation {
                 let mut out = s;
                 set_two_fluid(&mut out, relaxed);
                 ([out[5], out[6], out[7]], valid & direct)
-            },
-            #[inline(always)]
-            |states, i, outcome| match outcome {
-                Some([alpha, e1, e2]) => {
-                    let s = &mut states[i];
-                    (s[5], s[6], s[7]) = (alpha, e1, e2);
-                    Ok(())
-                }
-                None => self.relax(model, &mut states[i], dt).map_err(|e| (i, e)),
             },
         )
     }

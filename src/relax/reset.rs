@@ -1,7 +1,6 @@
 //! Resetting the elastic memory of residual solid in fluid cells.
 
-use super::Relaxation;
-use crate::blocks::in_blocks;
+use super::{Relaxation, relax_in_blocks};
 use crate::eos::HydroEos;
 use crate::model::{Model, SolidFluid};
 use crate::real::{cube_root_of_normal, is_positive_normal};
@@ -61,9 +60,10 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> Relaxation<T, SolidFluid<T, E, 
     }
 
     /// The cells in blocks of 32, transposed into columns: the cube root and the shear
-    /// energy of every cell without branches, written where the cell is reset and both
-    /// had their exact path; `relax` redoes the reset cells where either had not. The
-    /// same bits as `relax` (the test `batched_relaxations_give_the_scalar_bits`).
+    /// energy of every cell without branches, the reset cobasis and energy selected
+    /// where the cell is reset (the others keep their components); `relax` redoes the
+    /// reset cells where either had not its exact path. The same bits as `relax` (the
+    /// test `batched_relaxations_give_the_scalar_bits`).
     #[inline(always)]
     fn relax_at(
         &self,
@@ -72,36 +72,24 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> Relaxation<T, SolidFluid<T, E, 
         at: &[usize],
         dt: T,
     ) -> Result<(), (usize, StateError)> {
-        in_blocks(
-            at,
-            states,
+        let cells = (model, states, at, dt);
+        relax_in_blocks(
+            self,
+            cells,
+            [6, 7, 8, 9, 10, 11],
             #[inline(always)]
-            |states, i| states[i].data.0[0],
-            #[inline(always)]
-            |x| {
-                let s = SVector::from(x);
-                let (released, exact) = model
-                    .solid()
-                    .shear()
-                    .plane_specific_energy_branchless(&SolidFluid::<T, E, S>::finger_of_state(&s));
+            |s| {
+                let shear = model.solid().shear();
+                let g = SolidFluid::<T, E, S>::finger_of_state(&s);
+                let (released, exact) = shear.plane_specific_energy_branchless(&g);
                 let ratio = s[0] / s[5] / model.solid().reference_density();
-                let computed = [cube_root_of_normal(ratio), s[11] - s[0] * released];
-                (computed, exact & is_positive_normal(ratio))
-            },
-            #[inline(always)]
-            |states, i, outcome| {
-                let s = &mut states[i];
-                if !(s[5] < self.alpha_max) {
-                    return Ok(());
-                }
-                match outcome {
-                    Some([j, energy]) => {
-                        let z = T::zero();
-                        (s[6], s[7], s[8], s[9], s[10], s[11]) = (j, z, z, j, j, energy);
-                        Ok(())
-                    }
-                    None => self.relax(model, s, dt).map_err(|e| (i, e)),
-                }
+                let (j, z) = (cube_root_of_normal(ratio), T::zero());
+                let reset = [j, z, z, j, j, s[11] - s[0] * released];
+                // A cell above `alpha_max` keeps its components, as `relax` leaves it.
+                let kept = [s[6], s[7], s[8], s[9], s[10], s[11]];
+                let reset_here = s[5] < self.alpha_max;
+                let values = std::array::from_fn(|k| if reset_here { reset[k] } else { kept[k] });
+                (values, !reset_here | (exact & is_positive_normal(ratio)))
             },
         )
     }

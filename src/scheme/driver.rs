@@ -291,7 +291,7 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>> Simulati
             let memo = self.relaxed.slices_mut(n, unknown_state(), unknown_state());
             relax_remembering(&num, &mut line.next, dt, memo)
         } else {
-            relax(&num, &mut line.next, dt)
+            relax(&num, &mut line.next, dt, &mut Vec::new())
         };
         let mut locals = std::mem::take(&mut self.retired);
         let result = relaxed

@@ -503,14 +503,17 @@ pub(crate) fn relax_remembering<T: Real, M: Model<T>, R, X: Relaxation<T, M>>(
 }
 
 /// Applies the relaxations to every state of `states`; the error names the index of the
-/// first state that fails.
+/// first state that fails. `every` is scratch (the indices of all the cells), kept by
+/// the caller so that relaxing a line allocates nothing.
 pub(crate) fn relax<T: Real, M: Model<T>, R, X: Relaxation<T, M>>(
     num: &Numerics<'_, M, R, X>,
     states: &mut [M::State],
     dt: T,
+    every: &mut Vec<usize>,
 ) -> Result<(), (usize, StateError)> {
-    let every: Vec<usize> = (0..states.len()).collect();
-    relax_at(num, states, &every, dt)
+    every.clear();
+    every.extend(0..states.len());
+    relax_at(num, states, every, dt)
 }
 
 /// [`Relaxation::relax_at`] of the cells `at` of `states`, compiled for the widest

@@ -1000,7 +1000,7 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
             .par_chunks_mut(len)
             .enumerate()
             .map_init(LineScratch::default, |scratch, (k, line)| {
-                relax(&num, line, dt)
+                relax(&num, line, dt, &mut scratch.1)
                     .map(|()| self.convert_line(line, k * len, sample, scratch))
                     .map_err(|(c, e)| Box::new((k, c, e)))
             })
@@ -1224,11 +1224,16 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
         let num = self.numerics();
         let repaired = failed.into_iter().all(|i| {
             let mut fixed = states[i];
-            relax(&num, std::slice::from_mut(&mut fixed), T::zero())
-                .map_err(|(_, e)| e)
-                .and_then(|()| model.local_of_state(&fixed))
-                .map(|_| states[i] = fixed)
-                .is_ok()
+            relax(
+                &num,
+                std::slice::from_mut(&mut fixed),
+                T::zero(),
+                &mut Vec::new(),
+            )
+            .map_err(|(_, e)| e)
+            .and_then(|()| model.local_of_state(&fixed))
+            .map(|_| states[i] = fixed)
+            .is_ok()
         });
         repaired
             .then_some(())

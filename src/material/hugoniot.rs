@@ -260,17 +260,26 @@ pub struct PhaseJump<T> {
 /// `(gamma + 1)/(gamma - 1)` for a stiffened gas); the caller decides what to do then.
 /// The result may still be inadmissible (`p* <= floor`): callers check.
 pub fn phase_hugoniot_pressure<T: Real, E: HydroEos<T>>(eos: &E, jump: &PhaseJump<T>) -> Option<T> {
+    let (p, exists) = phase_hugoniot_pressure_test(eos, jump);
+    exists.then_some(p)
+}
+
+/// [`phase_hugoniot_pressure`] without its branch, for vectorized loops (the batched
+/// HLLC of [`SolidFluid`](crate::model::SolidFluid)): the quotient, and whether the
+/// bracket is positive (where it is not, the quotient is meaningless).
+#[inline(always)]
+pub(crate) fn phase_hugoniot_pressure_test<T: Real, E: HydroEos<T>>(
+    eos: &E,
+    jump: &PhaseJump<T>,
+) -> (T, bool) {
     let half = T::lit(0.5);
     let dv = jump.volume_star - jump.volume;
     let law = eos.affine_energy(jump.volume_star.recip());
     let denom = law.slope * jump.volume_star + half * dv;
-    if !(denom > T::zero()) {
-        return None;
-    }
     let rhs = jump.energy - jump.shear_energy_star - law.offset * jump.volume_star
         + half * dv * (jump.s11_star + jump.sigma11)
         + half * jump.theta * (jump.s12_star + jump.sigma12);
-    Some(rhs / denom)
+    (rhs / denom, denom > T::zero())
 }
 
 /// `G = diag(j^2, 1, 1)`: the Finger tensor of uniaxial strain with compression `j`.

@@ -268,6 +268,24 @@ pub trait Model<T: Real>: Clone + Debug + Send + Sync + 'static {
     /// The full HLLC star state `V*_K` on the side of `local` (model spec §3.3–3.4).
     fn star_state(&self, local: &Self::Local, star: &Star<T>) -> Self::State;
 
+    /// [`Hllc`](crate::riemann::Hllc)'s fluxes at the faces `at`, as
+    /// [`RiemannSolver::solve_at`](crate::riemann::RiemannSolver::solve_at) gives them
+    /// (`faces(f)`: the states on either side of face `f`; `write(f, flux)` once per face,
+    /// in order, with the bits of `Hllc::solve`). Models override it with a batched form
+    /// that solves several faces per instruction; the default solves one after the other.
+    #[inline(always)]
+    fn hllc_at<'a>(
+        &self,
+        faces: impl Fn(usize) -> (&'a Self::Local, &'a Self::Local),
+        at: &[usize],
+        write: impl FnMut(usize, crate::riemann::FaceFlux<T, Self::State>),
+    ) where
+        Self: Sized,
+        Self::Local: 'a,
+    {
+        crate::riemann::solve_each(&crate::riemann::Hllc, self, faces, at, write);
+    }
+
     /// Whether a face between these two states transmits shear (`sigma*_12` kept): true
     /// only between two solid states (spec §4.1); always false for fluids.
     fn transmits_shear(&self, left: &Self::Local, right: &Self::Local) -> bool;

@@ -2,11 +2,12 @@
 
 use super::Vector;
 use crate::eos::HydroEos;
-use crate::material::hugoniot::{PhaseJump, phase_hugoniot_pressure};
+use crate::material::hugoniot::{PhaseJump, phase_hugoniot_pressure_test};
 use crate::{Real, StateError};
 
 /// Star specific internal energy `e*_k` of one phase across an outer HLLC wave: the phase
-/// Hugoniot (47) in closed form ([`phase_hugoniot_pressure`]), plus the star shear energy.
+/// Hugoniot (47) in closed form ([`crate::material::hugoniot::phase_hugoniot_pressure`]),
+/// plus the star shear energy.
 ///
 /// Guard (model spec §3.4): where the Hugoniot has no admissible pressure (a compression
 /// beyond the EOS limit, or `p* <= floor`, e.g. residual solid in strongly compressed
@@ -19,12 +20,28 @@ pub(crate) fn star_energy<T: Real, E: HydroEos<T>>(
     rho: T,
     p: T,
 ) -> T {
+    let (e, on_hugoniot) = hugoniot_star_energy(eos, jump);
+    if on_hugoniot {
+        return e;
+    }
     let rho_star = jump.volume_star.recip();
-    let p_star = match phase_hugoniot_pressure(eos, jump) {
-        Some(ps) if eos.is_admissible(rho_star, ps) => ps,
-        _ => eos.isentropic_pressure(rho, p, rho_star),
-    };
-    eos.internal_energy(rho_star, p_star) + jump.shear_energy_star
+    eos.internal_energy(rho_star, eos.isentropic_pressure(rho, p, rho_star))
+        + jump.shear_energy_star
+}
+
+/// [`star_energy`] on the Hugoniot, without a branch (for the batched HLLC): the energy,
+/// and whether the Hugoniot has an admissible pressure, where it is `star_energy`'s.
+#[inline(always)]
+pub(crate) fn hugoniot_star_energy<T: Real, E: HydroEos<T>>(
+    eos: &E,
+    jump: &PhaseJump<T>,
+) -> (T, bool) {
+    let rho_star = jump.volume_star.recip();
+    let (p_star, exists) = phase_hugoniot_pressure_test(eos, jump);
+    (
+        eos.internal_energy(rho_star, p_star) + jump.shear_energy_star,
+        exists & eos.is_admissible(rho_star, p_star),
+    )
 }
 
 /// The jump of a fluid phase (no shear) of density `rho`, pressure `p` and specific

@@ -15,6 +15,7 @@ use crate::eos::{HydroEos, StiffenedGas};
 use crate::error::check_param;
 use crate::material::hugoniot::PhaseJump;
 use crate::real::all_finite;
+use crate::riemann::FaceFlux;
 use crate::shear::{PlaneDeviator, PlaneFinger, QuadraticShear, ShearEnergy};
 use crate::{Fluid, Real, Result, Solid, StateError};
 use nalgebra::{Matrix3, SVector};
@@ -400,6 +401,82 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> SolidFluid<T, E, S> {
         ((a_s * k_s + a_g * k_g) / rho).sqrt()
     }
 
+    /// Which faces transmit shear ([`Model::transmits_shear`]): `(true, _)` all of them
+    /// (no sliding), `(false, alpha_lim)` those with `alpha_s >= alpha_lim` on both sides
+    /// ([`transmits_shear_between`]). Taken once per batch by the batched HLLC, so that
+    /// its loop over the faces has no branch on the model.
+    #[inline(always)]
+    pub(super) fn shear_transmission(&self) -> (bool, T) {
+        match self.sliding {
+            None => (true, T::zero()),
+            Some(s) => (false, s.alpha_lim),
+        }
+    }
+
+    /// The arithmetic of [`Model::star_state`], with the star shear energy and deviator
+    /// (`shear(rho*_s, G*)`) and each phase's star energy (`energy(eos, jump, rho, p)`)
+    /// as given, each with a flag; the flag of the result is theirs combined.
+    /// `star_state` passes the scalar functions (always flagged), the batched HLLC their
+    /// forms without branches (`batch`), so that both compute the same bits where the
+    /// flags are set.
+    #[inline(always)]
+    pub(super) fn star_state_with(
+        &self,
+        l: &SolidFluidLocal<T>,
+        star: &Star<T>,
+        shear: impl Fn(T, &PlaneFinger<T>) -> (T, PlaneDeviator<T>, bool),
+        energy: impl Fn(&E, &PhaseJump<T>, T, T) -> (T, bool),
+    ) -> (SVector<T, 13>, bool) {
+        let w = &l.prim;
+        let (a_s, rs, rg, v, ps, pg) = (w[0], w[1], w[2], w[4], w[5], w[6]);
+        let (a1, a2, b1, b2, c3) = (w[7], w[8], w[9], w[10], w[11]);
+        let r = star.compression;
+        // Cobasis jump (spec §3.3): A(u - S) + B v is continuous, B and C are invariant.
+        let shift = (v - star.v) / (star.u - star.wave_speed);
+        let (a1s, a2s) = (a1 * r + b1 * shift, a2 * r + b2 * shift);
+        let rss = rs * r;
+        let (ee_star, dev_star, exact) = shear(rss, &PlaneFinger::of_cobasis(a1s, a2s, b1, b2, c3));
+        // General tangential volume term Theta (spec §3.4).
+        let (vs, vss) = (rs.recip(), rss.recip());
+        let theta = (b1 * (vs * a1 - vss * a1s) + b2 * (vs * a2 - vss * a2s)) / (b1 * b1 + b2 * b2);
+        let solid_jump = PhaseJump {
+            volume: vs,
+            volume_star: vss,
+            energy: l.phase_energy[0],
+            shear_energy_star: ee_star,
+            s11_star: dev_star.s11,
+            sigma11: l.s11 - ps,
+            theta,
+            s12_star: dev_star.s12,
+            sigma12: l.s12,
+        };
+        let (es, solid_ok) = energy(self.solid.eos(), &solid_jump, rs, ps);
+        let (eg, fluid_ok) = energy(
+            self.fluid.eos(),
+            &fluid_jump(rg, pg, l.phase_energy[1], r),
+            rg,
+            pg,
+        );
+        let (ms, mg) = (l.state[0] * r, l.state[1] * r);
+        let rho = l.rho() * r;
+        let state = SVector::from([
+            ms,
+            mg,
+            rho * star.u,
+            rho * star.v,
+            rho * star.energy,
+            a_s,
+            a1s,
+            b1,
+            a2s,
+            b2,
+            c3,
+            ms * es,
+            mg * eg,
+        ]);
+        (state, exact & solid_ok & fluid_ok)
+    }
+
     /// The local state of checked primitive variables `w`, with the solid deviator `dev`,
     /// the stored state `state` they stand for (its total energy that of the phases),
     /// the phases' full specific energies and the mixture specific total energy: adds
@@ -427,6 +504,13 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> SolidFluid<T, E, S> {
             s33: dev.s33,
         }
     }
+}
+
+/// Whether a face between solid fractions `a_l` and `a_r` transmits shear, for the
+/// `transmission` of [`SolidFluid::shear_transmission`] (without a branch).
+#[inline(always)]
+pub(super) fn transmits_shear_between<T: Real>((always, lim): (bool, T), a_l: T, a_r: T) -> bool {
+    always | ((a_l >= lim) & (a_r >= lim))
 }
 
 /// The primitive variables of stored state `s` from the computed ones `rho_s, rho_g, u,
@@ -648,65 +732,37 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> Model<T> for SolidFluid<T, E, S
     }
 
     #[inline(always)]
-    fn star_state(&self, l: &Self::Local, star: &Star<T>) -> Self::State {
-        let w = &l.prim;
-        let (a_s, rs, rg, v, ps, pg) = (w[0], w[1], w[2], w[4], w[5], w[6]);
-        let (a1, a2, b1, b2, c3) = (w[7], w[8], w[9], w[10], w[11]);
-        let r = star.compression;
-        // Cobasis jump (spec §3.3): A(u - S) + B v is continuous, B and C are invariant.
-        let shift = (v - star.v) / (star.u - star.wave_speed);
-        let (a1s, a2s) = (a1 * r + b1 * shift, a2 * r + b2 * shift);
-        let rss = rs * r;
-        let (ee_star, dev_star) = self
-            .solid
-            .shear()
-            .plane_energy_and_stress(rss, &PlaneFinger::of_cobasis(a1s, a2s, b1, b2, c3));
-        // General tangential volume term Theta (spec §3.4).
-        let (vs, vss) = (rs.recip(), rss.recip());
-        let theta = (b1 * (vs * a1 - vss * a1s) + b2 * (vs * a2 - vss * a2s)) / (b1 * b1 + b2 * b2);
-        let solid_jump = PhaseJump {
-            volume: vs,
-            volume_star: vss,
-            energy: l.phase_energy[0],
-            shear_energy_star: ee_star,
-            s11_star: dev_star.s11,
-            sigma11: l.s11 - ps,
-            theta,
-            s12_star: dev_star.s12,
-            sigma12: l.s12,
-        };
-        let es = star_energy(self.solid.eos(), &solid_jump, rs, ps);
-        let eg = star_energy(
-            self.fluid.eos(),
-            &fluid_jump(rg, pg, l.phase_energy[1], r),
-            rg,
-            pg,
-        );
-        let (ms, mg) = (l.state[0] * r, l.state[1] * r);
-        let rho = l.rho() * r;
-        SVector::from([
-            ms,
-            mg,
-            rho * star.u,
-            rho * star.v,
-            rho * star.energy,
-            a_s,
-            a1s,
-            b1,
-            a2s,
-            b2,
-            c3,
-            ms * es,
-            mg * eg,
-        ])
+    fn hllc_at<'a>(
+        &self,
+        faces: impl Fn(usize) -> (&'a Self::Local, &'a Self::Local),
+        at: &[usize],
+        write: impl FnMut(usize, FaceFlux<T, Self::State>),
+    ) where
+        Self::Local: 'a,
+    {
+        self.hllc_batch(faces, at, write);
     }
 
-    #[inline]
+    #[inline(always)]
+    fn star_state(&self, l: &Self::Local, star: &Star<T>) -> Self::State {
+        let shear = self.solid.shear();
+        let (state, _) = self.star_state_with(
+            l,
+            star,
+            #[inline(always)]
+            |rho, g| {
+                let (ee, dev) = shear.plane_energy_and_stress(rho, g);
+                (ee, dev, true)
+            },
+            #[inline(always)]
+            |eos, jump, rho, p| (star_energy(eos, jump, rho, p), true),
+        );
+        state
+    }
+
+    #[inline(always)]
     fn transmits_shear(&self, l: &Self::Local, r: &Self::Local) -> bool {
-        match self.sliding {
-            None => true,
-            Some(s) => l.prim[0] >= s.alpha_lim && r.prim[0] >= s.alpha_lim,
-        }
+        transmits_shear_between(self.shear_transmission(), l.prim[0], r.prim[0])
     }
 
     /// Slip: negate `u`, `A2` and `B1` (so `sigma_12` changes sign and the face is

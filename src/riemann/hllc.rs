@@ -50,7 +50,8 @@ impl Hllc {
     ) -> HllcWaves<T, M::State> {
         let (l, r) = (model.mechanics(left), model.mechanics(right));
         let speeds = davis_speeds(&l, &r);
-        let (ls, rs) = Self::star_parameters(model, left, right, (&l, &r), speeds);
+        let transmits = model.transmits_shear(left, right);
+        let (ls, rs) = Self::star_parameters(transmits, (&l, &r), speeds);
         HllcWaves {
             speeds,
             stars: (model.star_state(left, &ls), model.star_state(right, &rs)),
@@ -58,12 +59,12 @@ impl Hllc {
         }
     }
 
-    /// Davis speeds and the star parameters of both sides (the cheap part of HLLC; the
-    /// star states themselves come from [`Model::star_state`]).
-    fn star_parameters<T: Real, M: Model<T>>(
-        model: &M,
-        left: &M::Local,
-        right: &M::Local,
+    /// The star parameters of both sides, given the Davis speeds and whether the face
+    /// transmits shear ([`Model::transmits_shear`]): the cheap part of HLLC; the star
+    /// states themselves come from [`Model::star_state`].
+    #[inline(always)]
+    pub(crate) fn star_parameters<T: Real>(
+        transmits_shear: bool,
         (l, r): (&Mechanics<T>, &Mechanics<T>),
         (sl, sr): (T, T),
     ) -> (Star<T>, Star<T>) {
@@ -75,8 +76,10 @@ impl Hllc {
             + sr * r.rho * r.u)
             * inv_dm;
         let sigma11 = (mr * l.sigma11 - ml * r.sigma11 + ml * mr * (r.u - l.u)) * inv_dm;
-        let sigma12 = if model.transmits_shear(left, right) {
-            (mr * l.sigma12 - ml * r.sigma12 + ml * mr * (r.v - l.v)) * inv_dm
+        // Computed either way and then selected: no branch in a vectorized loop.
+        let transmitted = (mr * l.sigma12 - ml * r.sigma12 + ml * mr * (r.v - l.v)) * inv_dm;
+        let sigma12 = if transmits_shear {
+            transmitted
         } else {
             T::zero()
         };
@@ -108,17 +111,46 @@ impl<T: Real, M: Model<T>> RiemannSolver<T, M> for Hllc {
         if let Some(upwind) = supersonic(model, left, right, (&l, &r), (sl, sr)) {
             return upwind;
         }
-        let (ls, rs) = Self::star_parameters(model, left, right, (&l, &r), (sl, sr));
+        let transmits = model.transmits_shear(left, right);
+        let (ls, rs) = Self::star_parameters(transmits, (&l, &r), (sl, sr));
         let (state, star) = if ls.u >= T::zero() {
             (model.star_state(left, &ls), ls)
         } else {
             (model.star_state(right, &rs), rs)
         };
+        Self::star_flux(model, state, &star, (ls.v, rs.v))
+    }
+
+    /// Several faces at a time where the model has a batched form ([`Model::hllc_at`]).
+    #[inline(always)]
+    fn solve_at<'a>(
+        &self,
+        model: &M,
+        faces: impl Fn(usize) -> (&'a M::Local, &'a M::Local),
+        at: &[usize],
+        write: impl FnMut(usize, FaceFlux<T, M::State>),
+    ) where
+        M::Local: 'a,
+    {
+        model.hllc_at(faces, at, write);
+    }
+}
+
+impl Hllc {
+    /// The face flux of the sampled star state `state` (parameters `star`): `F* = u* V* +`
+    /// the stress flux of the HLLC stresses, with the tangential velocities `(v*_L, v*_R)`.
+    #[inline(always)]
+    pub(crate) fn star_flux<T: Real, M: Model<T>>(
+        model: &M,
+        state: M::State,
+        star: &Star<T>,
+        (v_left, v_right): (T, T),
+    ) -> FaceFlux<T, M::State> {
         FaceFlux {
             flux: state * star.u + model.stress_flux(star.sigma11, star.sigma12, star.u, star.v),
             u: star.u,
-            v_left: ls.v,
-            v_right: rs.v,
+            v_left,
+            v_right,
         }
     }
 }

@@ -61,6 +61,40 @@ impl<T: Real, S> FaceFlux<T, S> {
 pub trait RiemannSolver<T: Real, M: Model<T>>: Clone + std::fmt::Debug + Send + Sync {
     /// The face flux between `left` and `right`.
     fn solve(&self, model: &M, left: &M::Local, right: &M::Local) -> FaceFlux<T, M::State>;
+
+    /// The fluxes of the faces `at`, with `faces(f)` the left and right states of face
+    /// `f`: `write(f, flux)` is called once for each face of `at`, in order, with what
+    /// [`RiemannSolver::solve`] gives, to the bit. A solver may compute several faces at a
+    /// time; the default solves one after the other.
+    #[inline(always)]
+    fn solve_at<'a>(
+        &self,
+        model: &M,
+        faces: impl Fn(usize) -> (&'a M::Local, &'a M::Local),
+        at: &[usize],
+        write: impl FnMut(usize, FaceFlux<T, M::State>),
+    ) where
+        M::Local: 'a,
+    {
+        solve_each(self, model, faces, at, write);
+    }
+}
+
+/// [`RiemannSolver::solve_at`] one face after the other.
+#[inline(always)]
+pub(crate) fn solve_each<'a, T: Real, M: Model<T>, R: RiemannSolver<T, M>>(
+    solver: &R,
+    model: &M,
+    faces: impl Fn(usize) -> (&'a M::Local, &'a M::Local),
+    at: &[usize],
+    mut write: impl FnMut(usize, FaceFlux<T, M::State>),
+) where
+    M::Local: 'a,
+{
+    for &f in at {
+        let (left, right) = faces(f);
+        write(f, solver.solve(model, left, right));
+    }
 }
 
 /// Davis' wave-speed estimates `(S_L, S_R)`.

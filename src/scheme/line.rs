@@ -16,16 +16,6 @@ pub(crate) const GHOSTS: usize = 2;
 /// The non-conservative coefficients `(H, K)` of a cell.
 type Coefficients<S> = (S, S);
 
-/// The fluxes of one face as used by its two cells. They differ only at a ghost-fluid
-/// face (a sliding solid–fluid contact), where each cell takes its own Riemann problem.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct FaceFluxes<T, S> {
-    /// What the cell on the left of the face uses.
-    pub left: FaceFlux<T, S>,
-    /// What the cell on the right of the face uses.
-    pub right: FaceFlux<T, S>,
-}
-
 /// What a sweep needs besides the line itself: the model and the numerical choices.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Numerics<'a, M, R, X> {
@@ -65,7 +55,16 @@ pub(crate) struct LineSweep<T: Real, M: Model<T>> {
     coeffs: Vec<Coefficients<M::State>>,
     /// Whether each extended cell counts as solid (filled only with sliding).
     solid: Vec<bool>,
-    faces: Vec<FaceFluxes<T, M::State>>,
+    /// The flux of each face as the cell on its left uses it (and the cell on its right
+    /// too, except at a ghost-fluid face). Only resized, never refilled: every face of a
+    /// line is written by its sweep.
+    faces: Vec<FaceFlux<T, M::State>>,
+    /// At the ghost-fluid faces (flagged in `ghost`), the flux the cell on the right
+    /// uses; the other entries are stale.
+    rights: Vec<FaceFlux<T, M::State>>,
+    ghost: Vec<bool>,
+    /// The faces of the line that need the Riemann solver.
+    solved: Vec<usize>,
     /// The MUSCL–Hancock stages' work buffers.
     hancock: HancockBuffers<T, M>,
     /// The line after the sweep and the relaxations.
@@ -129,6 +128,9 @@ impl<T: Real, M: Model<T>> Default for LineSweep<T, M> {
             coeffs: Vec::new(),
             solid: Vec::new(),
             faces: Vec::new(),
+            rights: Vec::new(),
+            ghost: Vec::new(),
+            solved: Vec::new(),
             hancock: HancockBuffers::default(),
             next: Vec::new(),
             converting: (Vec::new(), Vec::new()),
@@ -178,7 +180,17 @@ impl<T: Real, M: Model<T>> LineSweep<T, M> {
     /// The mean `(F_{i-1/2} + F_{i+1/2}) / 2` of the two face fluxes that the last sweep
     /// used for cell `i` of the line (the axisymmetric sources take it).
     pub(crate) fn mean_face_flux(&self, i: usize) -> M::State {
-        (self.faces[i].right.flux + self.faces[i + 1].left.flux) * T::lit(0.5)
+        (self.right_flux(i).flux + self.faces[i + 1].flux) * T::lit(0.5)
+    }
+
+    /// The flux of face `f` as the cell on its right uses it.
+    #[inline(always)]
+    fn right_flux(&self, f: usize) -> &FaceFlux<T, M::State> {
+        if self.ghost[f] {
+            &self.rights[f]
+        } else {
+            &self.faces[f]
+        }
     }
 
     /// The cells of the last sweep's line whose conversion failed
@@ -219,8 +231,6 @@ impl<T: Real, M: Model<T>> LineSweep<T, M> {
         self.coeffs.reserve(extended);
         self.solid.clear();
         self.solid.reserve(extended);
-        self.faces.clear();
-        self.faces.reserve(extended);
         self.next.clear();
         self.next.reserve(n);
         let (lo, hi) = (GHOSTS, GHOSTS + n);
@@ -349,41 +359,56 @@ impl<T: Real, M: Model<T>> LineSweep<T, M> {
         model.nonconservative_of_state_at(&h.mean, at, coeffs, ok_m);
     }
 
-    /// The state of extended cell `e` at its left (`minus`) or right face.
-    #[inline]
-    fn face_state(&self, e: usize, right: bool) -> &M::Local {
-        match (self.reconstructed[e], right) {
-            (false, _) => &self.locals[e],
-            (true, false) => &self.minus[e],
-            (true, true) => &self.plus[e],
-        }
-    }
-
-    /// Riemann problems at the `n + 1` faces, two at ghost-fluid faces.
+    /// Riemann problems at the `n + 1` faces, two at ghost-fluid faces. The faces that
+    /// need the solver (no material interface under sliding, unequal states) are solved
+    /// together at the end ([`RiemannSolver::solve_at`]), which may compute several at a
+    /// time.
     #[inline(always)]
     fn solve_faces<R: RiemannSolver<T, M>>(&mut self, model: &M, riemann: &R, n: usize) {
         let sliding = model.sliding();
-        self.faces.clear();
+        let LineSweep {
+            locals,
+            minus,
+            plus,
+            reconstructed,
+            solid,
+            faces,
+            rights,
+            ghost,
+            solved,
+            ..
+        } = self;
+        // The state of extended cell `e` at its right (or left) face: the MUSCL–Hancock
+        // face state where the cell has one, its first-order state otherwise.
+        let side = |e: usize, right: bool| match (reconstructed[e], right) {
+            (false, _) => &locals[e],
+            (true, false) => &minus[e],
+            (true, true) => &plus[e],
+        };
+        let face = |f: usize| (side(f + GHOSTS - 1, true), side(f + GHOSTS, false));
+        let placeholder = FaceFlux {
+            flux: M::State::zeros(),
+            u: T::zero(),
+            v_left: T::zero(),
+            v_right: T::zero(),
+        };
+        faces.resize(n + 1, placeholder);
+        rights.resize(n + 1, placeholder);
+        ghost.clear();
+        ghost.resize(n + 1, false);
+        solved.clear();
         for f in 0..=n {
-            let (a, b) = (f + GHOSTS - 1, f + GHOSTS);
-            let (l, r) = (self.face_state(a, true), self.face_state(b, false));
-            let interface = sliding.filter(|_| self.solid[a] != self.solid[b]);
-            let fluxes = match interface {
+            let (l, r) = face(f);
+            let interface = sliding.filter(|_| solid[f + GHOSTS - 1] != solid[f + GHOSTS]);
+            faces[f] = match interface {
                 // Between equal states every consistent solver gives the physical flux:
                 // undisturbed regions need no Riemann problem.
                 None if model.prim_of(l) == model.prim_of(r) => {
-                    let ff = FaceFlux::physical(model, l, &model.mechanics(l));
-                    FaceFluxes {
-                        left: ff,
-                        right: ff,
-                    }
+                    FaceFlux::physical(model, l, &model.mechanics(l))
                 }
                 None => {
-                    let ff = riemann.solve(model, l, r);
-                    FaceFluxes {
-                        left: ff,
-                        right: ff,
-                    }
+                    solved.push(f);
+                    continue;
                 }
                 Some(reading) => {
                     let (vl, vr) = (model.mechanics(l).v, model.mechanics(r).v);
@@ -391,20 +416,17 @@ impl<T: Real, M: Model<T>> LineSweep<T, M> {
                     let keep_left = riemann.solve(model, l, &model.with_tangential_velocity(r, vl));
                     let keep_right =
                         riemann.solve(model, &model.with_tangential_velocity(l, vr), r);
-                    match reading {
-                        GhostFluid::Swapped => FaceFluxes {
-                            left: keep_left,
-                            right: keep_right,
-                        },
-                        GhostFluid::Literal => FaceFluxes {
-                            left: keep_right,
-                            right: keep_left,
-                        },
-                    }
+                    let (for_left, for_right) = match reading {
+                        GhostFluid::Swapped => (keep_left, keep_right),
+                        GhostFluid::Literal => (keep_right, keep_left),
+                    };
+                    rights[f] = for_right;
+                    ghost[f] = true;
+                    for_left
                 }
             };
-            self.faces.push(fluxes);
         }
+        riemann.solve_at(model, face, solved, |f, ff| faces[f] = ff);
     }
 
     /// The update (49)–(50) into `next`.
@@ -412,7 +434,7 @@ impl<T: Real, M: Model<T>> LineSweep<T, M> {
     fn update(&mut self, states: &[M::State], ratio: T) {
         self.next.clear();
         for (i, s) in states.iter().enumerate() {
-            let (fl, fr) = (&self.faces[i].right, &self.faces[i + 1].left);
+            let (fl, fr) = (self.right_flux(i), &self.faces[i + 1]);
             let (h, k) = self.coeffs[i + GHOSTS];
             self.next.push(
                 *s + (fl.flux - fr.flux + h * (fl.u - fr.u) + k * (fl.v_right - fr.v_left)) * ratio,
@@ -701,7 +723,9 @@ mod tests {
         );
         // The branches named above were taken.
         assert!(widest.reconstructed.iter().filter(|&&r| r).count() > 40);
-        assert!(widest.faces.iter().any(|f| f.left != f.right));
+        assert!(
+            (0..widest.faces.len()).any(|f| widest.ghost[f] && widest.rights[f] != widest.faces[f])
+        );
         assert!(widest.reconstructed[80..86].iter().all(|&r| !r));
     }
 }

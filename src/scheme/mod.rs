@@ -30,7 +30,6 @@ mod plane;
 
 pub use axisymmetric::Geometry;
 pub use driver::{Settings, Simulation};
-pub use line::FaceFluxes;
 pub use plane::{Grid2, PlaneBoundaries, PlaneSettings, PlaneSimulation, Splitting};
 
 use crate::error::check_param;

@@ -11,11 +11,13 @@
 //! or NaN): such a cell is flagged as inexact, and converted again by the scalar code,
 //! as is every cell that fails the test.
 
-use super::{SolidFluid, SolidFluidLocal, prim_of_state, state_of_prim};
+use super::{SolidFluid, SolidFluidLocal, prim_of_state, state_of_prim, transmits_shear_between};
 use crate::Real;
 use crate::blocks::in_blocks;
 use crate::eos::HydroEos;
+use crate::model::phase::hugoniot_star_energy;
 use crate::model::{Model, write_ok};
+use crate::riemann::{FaceFlux, Hllc, RiemannSolver, davis_speeds};
 use crate::shear::ShearEnergy;
 use nalgebra::SVector;
 use std::convert::Infallible;
@@ -76,7 +78,136 @@ fn set_scalars<T: Real>(o: &mut SolidFluidLocal<T>, [e, c, es, eg, s11, s12, s33
     o.s33 = s33;
 }
 
+/// The inputs of one side of a face to the batched HLLC: the primitive variables (12),
+/// the phase masses `alpha_s rho_s`, `alpha_g rho_g`, the solid deviator's `S_11`,
+/// `S_12`, the phase energies `e_s`, `e_g`, the specific total energy and the sound
+/// speed: what [`Model::mechanics`] and [`Model::star_state`] read of a local state.
+const SIDE: usize = 20;
+
+/// The HLLC inputs of one side ([`SIDE`]).
+#[inline(always)]
+fn side_of<T: Real>(l: &SolidFluidLocal<T>) -> [T; SIDE] {
+    let mut x = [T::zero(); SIDE];
+    x[..12].copy_from_slice(l.prim.as_slice());
+    let [es, eg] = l.phase_energy;
+    let rest = [
+        l.state[0],
+        l.state[1],
+        l.s11,
+        l.s12,
+        es,
+        eg,
+        l.energy,
+        l.sound_speed,
+    ];
+    x[12..].copy_from_slice(&rest);
+    x
+}
+
+/// A local state with the HLLC inputs `x[o..o + SIDE]` ([`side_of`]); what HLLC does not
+/// read is zero.
+#[inline(always)]
+fn local_of_side<T: Real>(x: &[T], o: usize) -> SolidFluidLocal<T> {
+    let mut state = SVector::zeros();
+    state[0] = x[o + 12];
+    state[1] = x[o + 13];
+    SolidFluidLocal {
+        prim: SVector::from_fn(|k, _| x[o + k]),
+        state,
+        energy: x[o + 18],
+        sound_speed: x[o + 19],
+        phase_energy: [x[o + 16], x[o + 17]],
+        s11: x[o + 14],
+        s12: x[o + 15],
+        s33: T::zero(),
+    }
+}
+
 impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> SolidFluid<T, E, S> {
+    /// `Model::hllc_at`: the faces in blocks ([`in_blocks`]), each solved by the
+    /// arithmetic of [`Hllc`]'s `solve` without its branches: the star parameters of
+    /// both sides, then the star state of the side that `solve` samples (`u* >= 0`: the
+    /// left one), its inputs selected first, with the shear energy and the phases'
+    /// Hugoniot energies in their forms without branches. A face off that path (a
+    /// supersonic one, whose flux is the upwind state's, or one whose shear energy or
+    /// Hugoniot has no exact result there) is solved again by `Hllc::solve`.
+    #[inline(always)]
+    pub(super) fn hllc_batch<'a>(
+        &self,
+        faces: impl Fn(usize) -> (&'a SolidFluidLocal<T>, &'a SolidFluidLocal<T>),
+        at: &[usize],
+        mut write: impl FnMut(usize, FaceFlux<T, SVector<T, 13>>),
+    ) where
+        T: 'a,
+    {
+        let transmission = self.shear_transmission();
+        let outcome: Result<(), Infallible> = in_blocks(
+            at,
+            &mut (),
+            #[inline(always)]
+            |_, f| {
+                let (l, r) = faces(f);
+                let mut x = [T::zero(); 2 * SIDE];
+                x[..SIDE].copy_from_slice(&side_of(l));
+                x[SIDE..].copy_from_slice(&side_of(r));
+                x
+            },
+            #[inline(always)]
+            |x| self.hllc_kernel(x, transmission),
+            #[inline(always)]
+            |_, f, result| {
+                let flux = match result {
+                    Some(y) => FaceFlux {
+                        flux: SVector::from_fn(|k, _| y[k]),
+                        u: y[13],
+                        v_left: y[14],
+                        v_right: y[15],
+                    },
+                    None => {
+                        let (l, r) = faces(f);
+                        Hllc.solve(self, l, r)
+                    }
+                };
+                write(f, flux);
+                Ok(())
+            },
+        );
+        let Ok(()) = outcome;
+    }
+
+    /// One face of [`SolidFluid::hllc_batch`] (`transmission`: its
+    /// [`SolidFluid::shear_transmission`]): the flux, `u*`, `v*_L`, `v*_R`, and whether
+    /// they are `Hllc::solve`'s.
+    #[inline(always)]
+    fn hllc_kernel(&self, x: [T; 2 * SIDE], transmission: (bool, T)) -> ([T; 16], bool) {
+        let (left, right) = (local_of_side(&x, 0), local_of_side(&x, SIDE));
+        let (l, r) = (self.mechanics(&left), self.mechanics(&right));
+        let (sl, sr) = davis_speeds(&l, &r);
+        let transmits = transmits_shear_between(transmission, x[0], x[SIDE]);
+        let (ls, rs) = Hllc::star_parameters(transmits, (&l, &r), (sl, sr));
+        let take_left = ls.u >= T::zero();
+        let mut sampled = [T::zero(); SIDE];
+        for (k, v) in sampled.iter_mut().enumerate() {
+            *v = if take_left { x[k] } else { x[SIDE + k] };
+        }
+        let star = if take_left { ls } else { rs };
+        let shear = self.solid.shear();
+        let (state, exact) = self.star_state_with(
+            &local_of_side(&sampled, 0),
+            &star,
+            #[inline(always)]
+            |rho, g| shear.plane_energy_and_stress_branchless(rho, g),
+            #[inline(always)]
+            |eos, jump, _, _| hugoniot_star_energy(eos, jump),
+        );
+        let ff = Hllc::star_flux(self, state, &star, (ls.v, rs.v));
+        let mut y = [T::zero(); 16];
+        y[..13].copy_from_slice(ff.flux.as_slice());
+        y[13..].copy_from_slice(&[ff.u, ff.v_left, ff.v_right]);
+        // `solve` gives a supersonic face (`S_L >= 0` or `S_R <= 0`) the upwind flux.
+        (y, exact & !(sl >= T::zero()) & !(sr <= T::zero()))
+    }
+
     /// `Model::local_at`.
     #[inline(always)]
     pub(super) fn local_batch(
@@ -342,6 +473,94 @@ pub(crate) mod tests {
                     .filter(|&&i| !oks[0][i])
                     .all(|&i| locals[i] == placeholder)
             );
+        }
+    }
+
+    /// The batched HLLC gives every face the bits of `Hllc::solve`, once and in the
+    /// order of `at`, on AVX2 and on baseline code, with and without sliding; faces of
+    /// every kind are met (subsonic ones on the kernel's path, supersonic ones both
+    /// ways, shear transmitted or not, star states on either side, and faces whose
+    /// Hugoniot has no admissible pressure, which `solve` redoes).
+    #[test]
+    fn batched_hllc_gives_the_scalar_bits() {
+        use crate::model::GhostFluid;
+        let cu: Solid = presets::copper(presets::COPPER_YIELD_IMPACT).unwrap();
+        for sliding in [false, true] {
+            let mut model = SolidFluid::new(cu, presets::air());
+            if sliding {
+                model = model.with_sliding(0.5, Some(GhostFluid::Swapped)).unwrap();
+            }
+            let mut locals: Vec<_> = states(&model)
+                .iter()
+                .filter_map(|s| model.local_of_state(s).ok())
+                .collect();
+            // Air (and copper) streaming fast both ways: supersonic faces, and air
+            // colliding beyond its Hugoniot's compression limit.
+            for k in [1, 2] {
+                for u in [-12e3, -9e3, -2e3, 2e3, 9e3, 12e3] {
+                    let mut w = *locals[k].prim();
+                    w[3] = u;
+                    locals.push(model.local(&w).unwrap());
+                }
+            }
+            let n = locals.len();
+            let pairs: Vec<(usize, usize)> = (0..n)
+                .flat_map(|i| [(i, (i + 1) % n), ((i + 5) % n, i), (i, n - 1 - i)])
+                .collect();
+            // Out of order and not every face.
+            let at: Vec<usize> = (0..pairs.len()).rev().filter(|f| f % 7 != 3).collect();
+            let face = |f: usize| (&locals[pairs[f].0], &locals[pairs[f].1]);
+            let bits = |ff: &FaceFlux<f64, SVector<f64, 13>>| {
+                let mut b: Vec<u64> = ff.flux.iter().map(|x| x.to_bits()).collect();
+                b.extend([ff.u, ff.v_left, ff.v_right].map(f64::to_bits));
+                b
+            };
+            for avx2 in [true, false] {
+                let mut written = Vec::new();
+                let mut go = || model.hllc_at(face, &at, |f, ff| written.push((f, ff)));
+                if avx2 {
+                    crate::scheme::isa::widest(&mut go);
+                } else {
+                    go();
+                }
+                let order: Vec<usize> = written.iter().map(|w| w.0).collect();
+                assert_eq!(order, at);
+                for (f, ff) in &written {
+                    let (l, r) = face(*f);
+                    assert_eq!(bits(ff), bits(&Hllc.solve(&model, l, r)), "face {f}");
+                }
+            }
+            // The kinds of faces met, by the kernel's own account.
+            let (mut exact, mut supersonic, mut redone, mut sides) = (0, 0, 0, [0, 0]);
+            let mut unsheared = 0;
+            for &f in &at {
+                let (l, r) = face(f);
+                let mut x = [0.0; 2 * SIDE];
+                x[..SIDE].copy_from_slice(&side_of(l));
+                x[SIDE..].copy_from_slice(&side_of(r));
+                let (_, ok) = model.hllc_kernel(x, model.shear_transmission());
+                let (ml, mr) = (model.mechanics(l), model.mechanics(r));
+                let (sl, sr) = davis_speeds(&ml, &mr);
+                let fast = sl >= 0.0 || sr <= 0.0;
+                match (ok, fast) {
+                    (true, false) => exact += 1,
+                    (false, true) => supersonic += 1,
+                    (false, false) => redone += 1,
+                    (true, true) => panic!("face {f}: a supersonic face on the kernel's path"),
+                }
+                if !fast {
+                    let transmits = model.transmits_shear(l, r);
+                    unsheared += usize::from(!transmits);
+                    let (ls, _) = Hllc::star_parameters(transmits, (&ml, &mr), (sl, sr));
+                    sides[usize::from(ls.u >= 0.0)] += 1;
+                }
+            }
+            assert!(
+                exact > 150 && supersonic > 3 && redone > 10,
+                "{exact} {supersonic} {redone}"
+            );
+            assert!(sides[0] > 50 && sides[1] > 50, "{sides:?}");
+            assert_eq!(unsheared > 50, sliding, "{unsheared}");
         }
     }
 }

@@ -86,9 +86,15 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> Relaxation<T, SolidFluid<T, E, 
                 let (j, z) = (cube_root_of_normal(ratio), T::zero());
                 let reset = [j, z, z, j, j, s[11] - s[0] * released];
                 // A cell above `alpha_max` keeps its components, as `relax` leaves it.
-                let kept = [s[6], s[7], s[8], s[9], s[10], s[11]];
                 let reset_here = s[5] < self.alpha_max;
-                let values = std::array::from_fn(|k| if reset_here { reset[k] } else { kept[k] });
+                // The same selects as an array built by `array::from_fn` or by a closure
+                // per component, but only in this form does LLVM vectorize the kernel's
+                // loop (`docs/performance.md`, change 32).
+                let mut out = s;
+                for (k, v) in (6..12).zip(reset) {
+                    out[k] = if reset_here { v } else { s[k] };
+                }
+                let values = [out[6], out[7], out[8], out[9], out[10], out[11]];
                 (values, !reset_here | (exact & is_positive_normal(ratio)))
             },
         )

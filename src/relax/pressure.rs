@@ -261,13 +261,9 @@ impl<T: Real, S: ShearEnergy<T>> Relaxation<T, SolidFluid<T, StiffenedGas<T>, S>
         at: &[usize],
         dt: T,
     ) -> Result<(), (usize, StateError)> {
-        if self.method != EquilibriumMethod::ClosedForm {
-            return relax_each(self, model, states, at, dt);
-        }
-        let cells = (model, states, at, dt);
-        relax_in_blocks(
+        closed_form_in_blocks(
             self,
-            cells,
+            (model, states, at, dt),
             [5, 11, 12],
             #[inline(always)]
             |s| {
@@ -288,6 +284,27 @@ impl<T: Real, S: ShearEnergy<T>> Relaxation<T, SolidFluid<T, StiffenedGas<T>, S>
     fn independent_of_dt(&self) -> bool {
         true
     }
+}
+
+/// The `relax_at` of both models: with the closed-form method, [`relax_in_blocks`] with
+/// the model's `kernel` (the common path of `relax` without branches, writing the
+/// components `written`); with Newton's, which has no batched path, `relax` cell by cell.
+#[inline(always)]
+fn closed_form_in_blocks<T, M, const N: usize, const K: usize>(
+    relaxation: &PressureRelaxation,
+    (model, states, at, dt): (&M, &mut [SVector<T, N>], &[usize], T),
+    written: [usize; K],
+    kernel: impl Fn(SVector<T, N>) -> ([T; K], bool),
+) -> Result<(), (usize, StateError)>
+where
+    T: Real,
+    M: Model<T, State = SVector<T, N>>,
+    PressureRelaxation: Relaxation<T, M>,
+{
+    if relaxation.method != EquilibriumMethod::ClosedForm {
+        return relax_each(relaxation, model, states, at, dt);
+    }
+    relax_in_blocks(relaxation, (model, states, at, dt), written, kernel)
 }
 
 /// The inputs of [`relax_two_phases`] for a solid–fluid cell `s` with primitive
@@ -378,13 +395,9 @@ impl<T: Real> Relaxation<T, TwoFluid<StiffenedGas<T>>> for PressureRelaxation {
         at: &[usize],
         dt: T,
     ) -> Result<(), (usize, StateError)> {
-        if self.method != EquilibriumMethod::ClosedForm {
-            return relax_each(self, model, states, at, dt);
-        }
-        let cells = (model, states, at, dt);
-        relax_in_blocks(
+        closed_form_in_blocks(
             self,
-            cells,
+            (model, states, at, dt),
             [5, 6, 7],
             #[inline(always)]
             |s| {

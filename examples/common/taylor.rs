@@ -111,10 +111,13 @@ impl Setup {
 pub fn solid_velocity(sim: &Sim) -> f64 {
     let nx = sim.grid().x.cells();
     let (mut p, mut m) = (0.0, 0.0);
-    for (c, s) in sim.states().iter().enumerate() {
-        let r = sim.grid().y.centre(c / nx);
-        p += s[2] * s[0] / (s[0] + s[1]) * r;
-        m += s[0] * r;
+    // Row by row, the radius taken once per row: the Taylor bar calls this every step.
+    for (j, row) in sim.states().chunks(nx).enumerate() {
+        let r = sim.grid().y.centre(j);
+        for s in row {
+            p += s[2] * s[0] / (s[0] + s[1]) * r;
+            m += s[0] * r;
+        }
     }
     p / m
 }

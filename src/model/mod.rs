@@ -319,7 +319,8 @@ pub trait Model<T: Real>: Clone + Debug + Send + Sync + 'static {
     /// (`A1 <-> B2`, `A2 <-> B1`), so `G -> P G P`, `det E` keeps its sign and the
     /// unstrained state maps to itself. Scalars are unchanged. The map is its own inverse
     /// and exact (it only moves numbers), which is what lets the 2D driver run its
-    /// `y`-sweeps with the 1D scheme of the `x` direction.
+    /// `y`-sweeps with the 1D scheme of the `x` direction, and keep a step's states in
+    /// both frames: applied twice, it must give the state back bit for bit.
     fn swap_axes(&self, state: &Self::State) -> Self::State;
 
     /// `r S_geo`: the geometric source of the axisymmetric form times the radius (model

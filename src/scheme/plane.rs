@@ -24,6 +24,13 @@ use std::path::Path;
 /// adjacent states of an old line, 832 bytes of the solid–fluid model, are read at once.
 const TRANSPOSE_TILE: usize = 8;
 
+/// Lines a sweep task gathers together from states held in the other frame
+/// ([`PlaneSimulation`]'s `sweep_lines`): 4 adjacent states of each old line, 416 bytes
+/// of the solid–fluid model, into a buffer of 4 lines that stays in the core's caches
+/// (8 lines gathered cost more than 4 at 700 × 300 cells, `docs/performance.md`, change
+/// 33).
+const GATHER_TILE: usize = 4;
+
 /// A uniform Cartesian grid: cell `(i, j)` spans `[x_i, x_{i+1}] × [y_j, y_{j+1}]`.
 /// Cell arrays are row-major with `x` fastest: cell `(i, j)` is at index `i + nx j`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -212,6 +219,28 @@ fn merge<T: Real>(lines: impl IntoIterator<Item = (Vec<usize>, (T, T))>) -> (Vec
     )
 }
 
+/// Cells `first..first + w` of every line of `states` (held in one frame, lines of `len`
+/// cells) as `w` lines of the other frame, into `new_lines` (`w` times the number of old
+/// lines long): new line `t` is cell `first + t` of every old line, axes swapped. Each
+/// old line gives its `w` adjacent cells together, read at once.
+#[inline]
+fn transpose_tile<T: Real, M: Model<T>>(
+    model: &M,
+    states: &[M::State],
+    len: usize,
+    first: usize,
+    new_lines: &mut [M::State],
+) {
+    let lines = states.len() / len;
+    let width = new_lines.len() / lines;
+    for k in 0..lines {
+        let old = &states[len * k + first..][..width];
+        for (t, s) in old.iter().enumerate() {
+            new_lines[t * lines + k] = model.swap_axes(s);
+        }
+    }
+}
+
 /// The rows a [`PlaneSimulation`] stores: the whole grid, or in a distributed run its
 /// slab with [`HALO`] rows on each side that borders another slab.
 #[derive(Debug, Clone, PartialEq)]
@@ -281,6 +310,10 @@ pub struct PlaneSimulation<T: Real, M: Model<T>, R, X> {
     slab: Option<Slab>,
     /// Stored states, row-major, `x` fastest.
     states: Vec<M::State>,
+    /// The stored states in the `y`-frame, kept from the last step when it ended with a
+    /// `y`-sweep (and its relaxations, in that frame), for the next step, which begins
+    /// with one; `None` otherwise, and after `states_mut`.
+    frame_y: Option<Vec<M::State>>,
     time: T,
     steps: usize,
     /// The validation of `states` in the frame of the next step's first sweep, or
@@ -425,6 +458,7 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
             layout,
             slab,
             states: Vec::new(),
+            frame_y: None,
             time: T::zero(),
             steps: 0,
             cache: None,
@@ -535,8 +569,17 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
     /// rank).
     pub fn states_mut(&mut self) -> &mut [M::State] {
         self.cache = None;
+        self.forget_frame_y();
         let cells = self.owned_cells();
         &mut self.states[cells]
+    }
+
+    /// Drops the `y`-frame copy of the stored states (which changed), keeping its
+    /// vector for a later step.
+    fn forget_frame_y(&mut self) {
+        if let Some(v) = self.frame_y.take() {
+            self.buffers.keep_states(v);
+        }
     }
 
     /// The grid rows `j` whose states this rank holds: all of them, or in a distributed
@@ -679,6 +722,7 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
             .agree(first, validated)
             .map_err(|e| checkpoint::invalid_state(path, e))?;
         self.states = restored.states;
+        self.forget_frame_y();
         self.time = restored.time;
         self.steps = restored.steps;
         self.cache = Some(validated);
@@ -785,6 +829,7 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
         // halos and validates again.
         if self.slab.is_some() && self.on_any_rank(self.cache.is_none()) {
             self.cache = None;
+            self.forget_frame_y();
             let mut states = std::mem::take(&mut self.states);
             self.exchange_halos(&mut states, Axis::X);
             self.states = states;
@@ -836,35 +881,39 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
     ) -> Result<Validated<T, M::Local>> {
         let second = first.other();
         let sample = &validated.sample;
-        let mut input = self.buffers.states();
         let mut out = self.buffers.states();
         let mut spare = self.buffers.states();
-        let result = match first {
-            Axis::X => self.two_sweeps(
-                first,
-                &self.states,
-                sample,
-                (dt, t_new),
-                (&mut out, &mut spare),
-            ),
-            Axis::Y => {
-                self.transform(&self.states, Axis::X, &mut input);
-                self.two_sweeps(first, &input, sample, (dt, t_new), (&mut out, &mut spare))
+        // A step that begins with a `y`-sweep follows one that ended with it: the states
+        // it reads are that step's in the `y`-frame, unless they changed since.
+        let turned = match first {
+            Axis::X => None,
+            Axis::Y => Some(self.frame_y.take().unwrap_or_else(|| {
+                let mut v = self.buffers.states();
+                self.transform(&self.states, Axis::X, &mut v);
+                v
+            })),
+        };
+        let input = turned.as_deref().unwrap_or(&self.states);
+        let result = self
+            .two_sweeps(first, input, sample, (dt, t_new), (&mut out, &mut spare))
+            .and_then(|()| self.relax_and_validate(&mut out, second, (dt, t_new), sample));
+        self.buffers.keep_states(spare);
+        match (&result, second) {
+            (Ok(_), Axis::X) => {
+                let old = std::mem::replace(&mut self.states, out);
+                self.buffers.keep_states(old);
+                self.buffers.keep_states(turned.unwrap_or_default());
             }
-        }
-        .and_then(|()| self.relax_and_validate(&mut out, second, (dt, t_new), sample));
-        if result.is_ok() {
-            match second {
-                Axis::X => std::mem::swap(&mut self.states, &mut out),
-                Axis::Y => {
-                    let mut states = std::mem::take(&mut self.states);
-                    self.transform(&out, Axis::Y, &mut states);
-                    self.states = states;
-                }
+            (Ok(_), Axis::Y) => {
+                let mut states = std::mem::take(&mut self.states);
+                self.transform(&out, Axis::Y, &mut states);
+                self.states = states;
+                self.frame_y = Some(out);
             }
-        }
-        for v in [input, out, spare] {
-            self.buffers.keep_states(v);
+            (Err(_), _) => {
+                self.buffers.keep_states(out);
+                self.frame_y = turned;
+            }
         }
         result
     }
@@ -939,27 +988,33 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
         // `sweep_lines` overwrites every cell of its output, so the buffers are only
         // sized (once: they are kept from step to step), never copied into.
         swept.resize(input.len(), M::State::zeros());
-        let unconverted = self.sweep_lines(first, input, sample, swept, dt);
+        out.resize(input.len(), M::State::zeros());
+        let unconverted = self.sweep_lines(first, (input, first), sample, swept, dt);
         debug_assert!(
             unconverted.is_empty(),
             "a validated state failed to convert"
         );
-        self.transform(swept, first, out);
-        // The second sweep reads the first one's result from `swept` and writes `out`.
-        std::mem::swap(swept, out);
-        out.resize(swept.len(), M::State::zeros());
-        // Its conversions of its lines validate the first sweep's result: the cells
-        // that fail are repaired, and the lines swept again (on every rank, if any rank
-        // repaired a cell: the sweep exchanges halos).
-        let failed = self.sweep_lines(second, swept, sample, out, dt);
+        // The second sweep reads the first one's result from `swept`, in the first
+        // frame, and writes `out`. Its conversions of its lines validate that result:
+        // the cells that fail are repaired, in the second frame, and the lines swept
+        // again (on every rank, if any rank repaired a cell: the sweep exchanges halos).
+        let failed = self.sweep_lines(second, (swept, first), sample, out, dt);
         let repaired = !failed.is_empty();
+        let mut turned = Vec::new();
         let mid = match repaired {
-            true => self.repair(swept, second, t_new, failed),
+            true => {
+                self.transform(swept, first, &mut turned);
+                self.repair(&mut turned, second, t_new, failed)
+            }
             false => Ok(()),
         };
         self.agree(second, mid)?;
         if self.on_any_rank(repaired) {
-            self.sweep_lines(second, swept, sample, out, dt);
+            let again = match repaired {
+                true => (&turned[..], second),
+                false => (&swept[..], first),
+            };
+            self.sweep_lines(second, again, sample, out, dt);
         }
         Ok(())
     }
@@ -1139,29 +1194,26 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
     /// a new page, for every cell (`docs/performance.md`, change 28).
     fn transform(&self, states: &[M::State], from: Axis, out: &mut Vec<M::State>) {
         let (lines, len) = self.lines(from);
-        let model = &self.model;
         out.resize(states.len(), M::State::zeros());
         out.par_chunks_mut((lines * TRANSPOSE_TILE).max(1))
             .enumerate()
             .for_each(|(tile, new_lines)| {
-                let first = tile * TRANSPOSE_TILE;
-                let width = new_lines.len() / lines;
-                for k in 0..lines {
-                    let old = &states[len * k + first..][..width];
-                    for (t, s) in old.iter().enumerate() {
-                        new_lines[t * lines + k] = model.swap_axes(s);
-                    }
-                }
+                transpose_tile(&self.model, states, len, tile * TRANSPOSE_TILE, new_lines)
             });
     }
 
-    /// One sweep of every line of `input` (frame `axis`; `sample`: any valid local
-    /// state) into `out` (same layout). Returns the cells of `input` that do not convert
-    /// to local states, in order (their lines' results are meaningless).
+    /// One sweep of every line of `input` in the frame `axis` into `out` (held in that
+    /// frame; `sample`: any valid local state). `input` is held in the frame `held`:
+    /// `axis`, or the other one, whose cells each task then gathers for
+    /// [`GATHER_TILE`] lines at a time ([`transpose_tile`]) into a buffer of its
+    /// thread, which its sweeps read while it is in the caches (a frame change of the
+    /// whole grid first wrote every cell to memory and read it back,
+    /// `docs/performance.md`, change 33). Returns the cells of the frame `axis` that do
+    /// not convert to local states, in order (their lines' results are meaningless).
     fn sweep_lines(
         &self,
         axis: Axis,
-        input: &[M::State],
+        (input, held): (&[M::State], Axis),
         sample: &M::Local,
         out: &mut [M::State],
         dt: T,
@@ -1178,22 +1230,42 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
             Axis::Y => self.radii.as_deref(),
         };
         let interior = LineLocals::Converted { filler: sample };
+        let tile = match held == axis {
+            true => 1,
+            false => GATHER_TILE,
+        };
         let unconverted = out
-            .par_chunks_mut(len)
-            .zip(input.par_chunks(len))
+            .par_chunks_mut(tile * len)
             .enumerate()
-            .map_init(LineSweep::default, |line, (k, (o, s))| {
-                line.sweep(&num, s, interior, boundaries, dt / dx);
-                if let Some(r) = radii {
-                    let mut next = std::mem::take(&mut line.next);
-                    let flux = |j| line.mean_face_flux(j);
-                    let l = line.interior();
-                    axisymmetric::add_sources(&self.model, &mut next, l, flux, r, dt);
-                    line.next = next;
-                }
-                o.copy_from_slice(&line.next);
-                line.unconverted().map(|c| k * len + c).collect::<Vec<_>>()
-            })
+            .map_init(
+                || (LineSweep::default(), Vec::new()),
+                |(line, gathered), (t, o)| {
+                    let first = t * tile;
+                    if held != axis {
+                        gathered.resize(o.len(), M::State::zeros());
+                        transpose_tile(&self.model, input, input.len() / len, first, gathered);
+                    }
+                    let mut unconverted = Vec::new();
+                    for (j, o) in o.chunks_mut(len).enumerate() {
+                        let k = first + j;
+                        let s = match held == axis {
+                            true => &input[k * len..][..len],
+                            false => &gathered[j * len..][..len],
+                        };
+                        line.sweep(&num, s, interior, boundaries, dt / dx);
+                        if let Some(r) = radii {
+                            let mut next = std::mem::take(&mut line.next);
+                            let flux = |j| line.mean_face_flux(j);
+                            let l = line.interior();
+                            axisymmetric::add_sources(&self.model, &mut next, l, flux, r, dt);
+                            line.next = next;
+                        }
+                        o.copy_from_slice(&line.next);
+                        unconverted.extend(line.unconverted().map(|c| k * len + c));
+                    }
+                    unconverted
+                },
+            )
             .flatten_iter()
             .collect();
         // The ends of the radial lines of a slab are halo cells of wrong states now: the
@@ -1517,5 +1589,28 @@ mod tests {
             assert_eq!(e.cell, Some(cell.to_vec()));
             assert_eq!(e.time, Some(1e-6));
         }
+    }
+
+    /// A step reads the states as changed through `states_mut`: after a step that ended
+    /// with a `y`-sweep, whose states in the `y`-frame the next step (which begins with
+    /// one) would otherwise reuse, states replaced by another simulation's give that
+    /// simulation's next step, bit for bit.
+    #[test]
+    fn the_step_after_states_mut_reads_the_changed_states() {
+        let (mut a, mut b) = (copper_in_air(), copper_in_air());
+        // `b` moves slower (more internal energy, still admissible).
+        for s in b.states_mut() {
+            s[2] *= 0.5;
+        }
+        for sim in [&mut a, &mut b] {
+            sim.advance(1.0).unwrap();
+            assert_eq!(sim.steps(), 1);
+        }
+        assert_ne!(a.states(), b.states());
+        a.states_mut().copy_from_slice(b.states());
+        // Both second steps are CFL-limited, so `dt` depends on the states alone.
+        let (da, db) = (a.advance(1.0).unwrap(), b.advance(1.0).unwrap());
+        assert_eq!(da, db);
+        assert_eq!(a.states(), b.states());
     }
 }

@@ -14,20 +14,33 @@
 //! (`docs/performance.md`, changes 24 and 27).
 
 use crate::Real;
+use std::mem::MaybeUninit;
 
 /// Cells per block: 32 cells' columns of inputs and results take about 7 kB (`f64`),
 /// well inside the first-level cache.
 const BLOCK: usize = 32;
 
-/// `C` columns of a block: component `k` of cell `j` at `[k][j]`.
-type Columns<T, const C: usize> = [[T; BLOCK]; C];
+/// `C` columns of a block: component `k` of cell `j` at `[k][j]`. They start
+/// uninitialised: zeroing the columns of every batch (up to 14 kB for the faces) cost a
+/// call to `memset` each, 3 % of the Taylor bar's time (`docs/performance.md`, change 34).
+type Columns<T, const C: usize> = [[MaybeUninit<T>; BLOCK]; C];
+
+/// Fresh columns.
+#[inline(always)]
+fn columns<T: Real, const C: usize>() -> Columns<T, C> {
+    [[MaybeUninit::uninit(); BLOCK]; C]
+}
 
 /// Cell `j` of `columns`.
+///
+/// # Safety
+/// Cell `j` must have been set ([`set_cell`]).
 #[inline(always)]
-fn cell_of<T: Real, const C: usize>(columns: &Columns<T, C>, j: usize) -> [T; C] {
+unsafe fn cell_of<T: Real, const C: usize>(columns: &Columns<T, C>, j: usize) -> [T; C] {
     let mut x = [T::zero(); C];
     for (xk, column) in x.iter_mut().zip(columns) {
-        *xk = column[j];
+        // SAFETY: the caller set cell `j`.
+        *xk = unsafe { column[j].assume_init() };
     }
     x
 }
@@ -36,7 +49,7 @@ fn cell_of<T: Real, const C: usize>(columns: &Columns<T, C>, j: usize) -> [T; C]
 #[inline(always)]
 fn set_cell<T: Real, const C: usize>(columns: &mut Columns<T, C>, j: usize, x: &[T; C]) {
     for (column, &xk) in columns.iter_mut().zip(x) {
-        column[j] = xk;
+        column[j] = MaybeUninit::new(xk);
     }
 }
 
@@ -55,21 +68,23 @@ pub(crate) fn in_blocks<T: Real, C: ?Sized, E, const CI: usize, const CO: usize>
     kernel: impl Fn([T; CI]) -> ([T; CO], bool),
     mut finish: impl FnMut(&mut C, usize, Option<[T; CO]>) -> Result<(), E>,
 ) -> Result<(), E> {
-    // Fresh columns: their first contents are never read.
-    let mut input: Columns<T, CI> = [[T::zero(); BLOCK]; CI];
-    let mut result: Columns<T, CO> = [[T::zero(); BLOCK]; CO];
+    // Each block reads only the cells it set: `j < block.len()`.
+    let (mut input, mut result) = (columns::<T, CI>(), columns::<T, CO>());
     let mut passed = [false; BLOCK];
     for block in at.chunks(BLOCK) {
         for (j, &i) in block.iter().enumerate() {
             set_cell(&mut input, j, &gather(context, i));
         }
         for (j, flag) in passed.iter_mut().enumerate().take(block.len()) {
-            let (y, ok) = kernel(cell_of(&input, j));
+            // SAFETY: the loop above set the cells `j < block.len()`.
+            let (y, ok) = kernel(unsafe { cell_of(&input, j) });
             set_cell(&mut result, j, &y);
             *flag = ok;
         }
         for (j, &i) in block.iter().enumerate() {
-            finish(context, i, passed[j].then(|| cell_of(&result, j)))?;
+            // SAFETY: the loop above set the results of the cells `j < block.len()`.
+            let outcome = passed[j].then(|| unsafe { cell_of(&result, j) });
+            finish(context, i, outcome)?;
         }
     }
     Ok(())

@@ -232,6 +232,25 @@ pub trait Model<T: Real>: Clone + Debug + Send + Sync + 'static {
         each_at(states, at, (out, ok), |s| self.nonconservative_of_state(s));
     }
 
+    /// The signal speeds `(|u| + c, |v| + c)` ([`signal_speeds`]) of
+    /// [`Model::local_of_state`] of `states[i]` for each `i` of `at`, into `out[i]` and
+    /// `ok[i]` as [`Model::local_at`], with the same bits: what the 2D validations need of
+    /// each cell (its admissibility and its speeds, for the time step), without the rest
+    /// of its local state.
+    #[inline(always)]
+    fn signal_speeds_of_state_at(
+        &self,
+        states: &[Self::State],
+        at: &[usize],
+        out: &mut [(T, T)],
+        ok: &mut [bool],
+    ) {
+        each_at(states, at, (out, ok), |s| {
+            self.local_of_state(s)
+                .map(|l| signal_speeds(&self.mechanics(&l)))
+        });
+    }
+
     /// The stored state of a local state.
     fn state(&self, local: &Self::Local) -> Self::State;
     /// The primitive variables of a local state.
@@ -354,6 +373,13 @@ fn each_at<I, O, E>(
     for &i in at {
         ok[i] = write_ok(convert(&inputs[i]), &mut out[i]);
     }
+}
+
+/// The largest signal speeds of a local state along and across the frame's axis,
+/// `(|u| + c, |v| + c)` (m s⁻¹), which bound the time step.
+#[inline(always)]
+pub fn signal_speeds<T: Real>(m: &Mechanics<T>) -> (T, T) {
+    (m.u.abs() + m.sound_speed, m.v.abs() + m.sound_speed)
 }
 
 /// `result` into `out` if it is a value; whether it was.

@@ -683,6 +683,17 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> Model<T> for SolidFluid<T, E, S
         self.nonconservative_of_state_batch(states, at, out, ok);
     }
 
+    #[inline(always)]
+    fn signal_speeds_of_state_at(
+        &self,
+        states: &[Self::State],
+        at: &[usize],
+        out: &mut [(T, T)],
+        ok: &mut [bool],
+    ) {
+        self.signal_speeds_of_state_batch(states, at, out, ok);
+    }
+
     #[inline]
     fn state(&self, l: &Self::Local) -> Self::State {
         l.state

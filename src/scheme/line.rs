@@ -566,7 +566,43 @@ pub(crate) fn convert_all<T: Real, M: Model<T>>(
     model: &M,
     states: &[M::State],
     out: &mut [M::Local],
+    scratch: (&mut Vec<usize>, &mut Vec<bool>),
+) {
+    every_cell(
+        states,
+        out,
+        scratch,
+        #[inline(always)]
+        |s, at, o, ok| model.local_of_state_at(s, at, o, ok),
+    );
+}
+
+/// The signal speeds ([`Model::signal_speeds_of_state_at`]) of `states` into `out`, as
+/// [`convert_all`] converts them.
+#[inline(always)]
+pub(crate) fn signal_speeds_all<T: Real, M: Model<T>>(
+    model: &M,
+    states: &[M::State],
+    out: &mut [(T, T)],
+    scratch: (&mut Vec<usize>, &mut Vec<bool>),
+) {
+    every_cell(
+        states,
+        out,
+        scratch,
+        #[inline(always)]
+        |s, at, o, ok| model.signal_speeds_of_state_at(s, at, o, ok),
+    );
+}
+
+/// `batch(states, at, out, ok)` with `at` every cell of `states` and `ok` cleared,
+/// compiled for the widest instruction set ([`super::isa`]).
+#[inline(always)]
+fn every_cell<S, O>(
+    states: &[S],
+    out: &mut [O],
     (at, ok): (&mut Vec<usize>, &mut Vec<bool>),
+    batch: impl FnOnce(&[S], &[usize], &mut [O], &mut [bool]),
 ) {
     at.clear();
     at.extend(0..states.len());
@@ -574,7 +610,7 @@ pub(crate) fn convert_all<T: Real, M: Model<T>>(
     ok.resize(states.len(), false);
     widest(
         #[inline(always)]
-        || model.local_of_state_at(states, at, out, ok),
+        || batch(states, at, out, ok),
     );
 }
 

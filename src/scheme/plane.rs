@@ -6,7 +6,7 @@ use std::sync::Arc;
 use rayon::prelude::*;
 
 use super::axisymmetric::{self, Geometry};
-use super::line::{GHOSTS, LineLocals, LineSweep, Numerics, convert_all, relax};
+use super::line::{GHOSTS, LineLocals, LineSweep, Numerics, relax, signal_speeds_all};
 use super::{
     Boundary, Grid, Reconstruction, Safety, TimeStepping, check_cfl, check_periodic_pair,
     check_stop, checked_step, with_safety,
@@ -203,9 +203,9 @@ struct Validated<T, L> {
     sample: L,
 }
 
-/// A thread's buffers for the conversion of one line: its local states, and the scratch
-/// of [`convert_all`].
-type LineScratch<L> = (Vec<L>, Vec<usize>, Vec<bool>);
+/// A thread's buffers for the validation of one line: its cells' signal speeds, and the
+/// scratch of [`signal_speeds_all`].
+type LineScratch<T> = (Vec<(T, T)>, Vec<usize>, Vec<bool>);
 
 /// The failed cells (in order) and the largest speeds of the lines of a conversion, in
 /// line order.
@@ -1056,7 +1056,7 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
             .enumerate()
             .map_init(LineScratch::default, |scratch, (k, line)| {
                 relax(&num, line, dt, &mut scratch.1)
-                    .map(|()| self.convert_line(line, k * len, sample, scratch))
+                    .map(|()| self.convert_line(line, k * len, scratch))
                     .map_err(|(c, e)| Box::new((k, c, e)))
             })
             .collect();
@@ -1312,46 +1312,38 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
             .ok_or_else(|| self.first_error(states, axis, time))
     }
 
-    /// Converts every cell of `states` to its local state, in parallel lines of `chunk`
-    /// cells, each converted together ([`convert_all`]) into a line-sized buffer of its
-    /// thread (`sample`: any valid local state, to size it with). Returns the cells whose
-    /// conversion failed, in order, and the largest `|u| + c` and `|v| + c` of the
-    /// others. Nothing grid-sized is written (`docs/performance.md`, change 28).
-    fn convert(
-        &self,
-        states: &[M::State],
-        chunk: usize,
-        sample: &M::Local,
-    ) -> (Vec<usize>, (T, T)) {
+    /// Validates every cell of `states`, in parallel lines of `chunk` cells, each
+    /// validated together ([`signal_speeds_all`]) into a line-sized buffer of its thread.
+    /// Returns the cells whose conversion to a local state fails, in order, and the
+    /// largest `|u| + c` and `|v| + c` of the others. Nothing grid-sized is written
+    /// (`docs/performance.md`, change 28), and no local state is assembled (change 35).
+    fn convert(&self, states: &[M::State], chunk: usize) -> (Vec<usize>, (T, T)) {
         let lines: Vec<_> = states
             .par_chunks(chunk)
             .enumerate()
             .map_init(LineScratch::default, |scratch, (k, line)| {
-                self.convert_line(line, k * chunk, sample, scratch)
+                self.convert_line(line, k * chunk, scratch)
             })
             .collect();
         merge(lines)
     }
 
-    /// The conversion of one line of [`PlaneSimulation::convert`], whose first cell is
+    /// The validation of one line of [`PlaneSimulation::convert`], whose first cell is
     /// cell `first` of the frame: the failed cells and the largest speeds of the others.
     fn convert_line(
         &self,
         line: &[M::State],
         first: usize,
-        sample: &M::Local,
-        (locals, at, ok): &mut LineScratch<M::Local>,
+        (speeds_of, at, ok): &mut LineScratch<T>,
     ) -> (Vec<usize>, (T, T)) {
-        let model = &self.model;
-        locals.resize(line.len(), *sample);
-        convert_all(model, line, locals, (at, ok));
+        speeds_of.resize(line.len(), (T::zero(), T::zero()));
+        signal_speeds_all(&self.model, line, speeds_of, (at, ok));
         let mut failed = Vec::new();
         let mut speeds = (T::zero(), T::zero());
-        for (i, (l, &good)) in locals.iter().zip(ok.iter()).enumerate() {
+        for (i, (&(normal, tangential), &good)) in speeds_of.iter().zip(ok.iter()).enumerate() {
             if good {
-                let m = model.mechanics(l);
-                speeds.0 = speeds.0.max(m.u.abs() + m.sound_speed);
-                speeds.1 = speeds.1.max(m.v.abs() + m.sound_speed);
+                speeds.0 = speeds.0.max(normal);
+                speeds.1 = speeds.1.max(tangential);
             } else {
                 failed.push(first + i);
             }
@@ -1366,7 +1358,7 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
         let first = states.first().ok_or_else(error)?;
         let sample = self.model.local_of_state(first).map_err(|_| error())?;
         let (_, len) = self.lines(axis);
-        let (failed, speeds) = self.convert(states, len, &sample);
+        let (failed, speeds) = self.convert(states, len);
         failed
             .is_empty()
             .then_some(Validated {
@@ -1553,14 +1545,13 @@ mod tests {
         let sim = copper_in_air();
         let model = sim.model();
         let good = sim.states().to_vec();
-        let filler = model.local_of_state(&good[0]).unwrap();
         // Two cells, at (i, j) = (1, 2) and (2, 1) (`early` comes first in line order).
         let (late, early) = (2 * 8 + 1, 8 + 2);
         let mut states = good.clone();
         states[late][12] = -states[late][12];
         assert!(model.local_of_state(&states[late]).is_err());
         let repair = |states: &mut Vec<_>, time| {
-            let (failed, _) = sim.convert(states, 8, &filler);
+            let (failed, _) = sim.convert(states, 8);
             sim.repair(states, Axis::X, time, failed)
         };
         repair(&mut states, 0.0).unwrap();

@@ -16,7 +16,7 @@ use crate::Real;
 use crate::blocks::in_blocks;
 use crate::eos::HydroEos;
 use crate::model::phase::hugoniot_star_energy;
-use crate::model::{Model, write_ok};
+use crate::model::{Model, signal_speeds, write_ok};
 use crate::riemann::{FaceFlux, Hllc, RiemannSolver, davis_speeds};
 use crate::shear::ShearEnergy;
 use nalgebra::SVector;
@@ -285,6 +285,40 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> SolidFluid<T, E, S> {
         );
     }
 
+    /// `Model::signal_speeds_of_state_at`: the primitive variables and the sound speed
+    /// of `local_of_state_batch`, without the rest of the local state.
+    #[inline(always)]
+    pub(super) fn signal_speeds_of_state_batch(
+        &self,
+        states: &[SVector<T, 13>],
+        at: &[usize],
+        out: &mut [(T, T)],
+        ok: &mut [bool],
+    ) {
+        convert_in_blocks(
+            states,
+            at,
+            (out, ok),
+            #[inline(always)]
+            |s| s.data.0[0],
+            #[inline(always)]
+            |s| {
+                let ((w, _, _), good, exact) = self.prim_with_shear_test(&SVector::from(s));
+                let c = self.mixture_sound_speed(w[0], [w[1], w[2]], [w[5], w[6]], s[0] + s[1]);
+                ([w[3].abs() + c, w[4].abs() + c], good & exact)
+            },
+            #[inline(always)]
+            |_, [normal, tangential], o| *o = (normal, tangential),
+            #[inline(always)]
+            |s, o| {
+                let speeds = self
+                    .local_of_state(s)
+                    .map(|l| signal_speeds(&self.mechanics(&l)));
+                write_ok(speeds, o)
+            },
+        );
+    }
+
     /// `Model::nonconservative_of_state_at`.
     #[inline(always)]
     pub(super) fn nonconservative_of_state_batch(
@@ -380,7 +414,7 @@ pub(crate) mod tests {
     }
 
     /// Each batched conversion gives, cell by cell, the bits and the success of the
-    /// scalar one, on AVX2 (the kernel the schemes run) and on baseline code.
+    /// scalar one (for the signal speeds, those of the scalar local state), on AVX2 (the kernel the schemes run) and on baseline code.
     #[test]
     fn batched_conversions_give_the_scalar_bits() {
         let cu: Solid = presets::copper(presets::COPPER_YIELD_IMPACT).unwrap();
@@ -405,23 +439,30 @@ pub(crate) mod tests {
             let mut locals = vec![placeholder; n];
             let mut from_prims = vec![placeholder; n];
             let mut coeffs = vec![model.nonconservative(&placeholder); n];
-            let mut oks = [vec![false; n], vec![false; n], vec![false; n]];
+            let mut speeds = vec![(-1.0, -1.0); n];
+            let mut oks = [
+                vec![false; n],
+                vec![false; n],
+                vec![false; n],
+                vec![false; n],
+            ];
             let mut go = || {
-                let [a, b, c] = &mut oks;
+                let [a, b, c, d] = &mut oks;
                 model.local_of_state_at(&states, &at, &mut locals, a);
                 model.local_at(&prims, &at, &mut from_prims, b);
                 model.nonconservative_of_state_at(&states, &at, &mut coeffs, c);
+                model.signal_speeds_of_state_at(&states, &at, &mut speeds, d);
             };
             if avx2 {
                 crate::scheme::isa::widest(&mut go);
             } else {
                 go();
             }
-            (locals, from_prims, coeffs, oks)
+            (locals, from_prims, coeffs, speeds, oks)
         };
         let bits = |l: &SolidFluidLocal<f64>| format!("{:?}", l.state.map(f64::to_bits));
         for avx2 in [true, false] {
-            let (locals, from_prims, coeffs, oks) = run(avx2);
+            let (locals, from_prims, coeffs, speeds, oks) = run(avx2);
             let (mut good, mut bad) = (0, 0);
             for &i in &at {
                 let scalar = model.local_of_state(&states[i]);
@@ -443,6 +484,15 @@ pub(crate) mod tests {
                 if let Ok(hk) = scalar {
                     assert_eq!(format!("{hk:?}"), format!("{:?}", coeffs[i]), "cell {i}");
                 }
+                // The speeds of the scalar local state, to the bit.
+                let scalar = model.local_of_state(&states[i]);
+                assert_eq!(oks[3][i], scalar.is_ok(), "cell {i}");
+                if let Ok(l) = scalar {
+                    let m = model.mechanics(&l);
+                    let expected = (m.u.abs() + m.sound_speed, m.v.abs() + m.sound_speed);
+                    let bits = |(a, b): (f64, f64)| (a.to_bits(), b.to_bits());
+                    assert_eq!(bits(speeds[i]), bits(expected), "cell {i}");
+                }
             }
             // Both outcomes were exercised, the inexact path too, and the cells outside
             // `at` were not touched.
@@ -451,15 +501,19 @@ pub(crate) mod tests {
                 let g = SolidFluid::<f64>::finger_of_state(&states[*i]).det();
                 g > 0.0 && !g.is_normal()
             };
-            assert!(at.iter().any(|&i| subnormal(&i) && oks[0][i] && oks[2][i]));
             assert!(
                 at.iter()
-                    .any(|&i| subnormal(&i) && !oks[0][i] && !oks[2][i])
+                    .any(|&i| subnormal(&i) && oks[0][i] && oks[2][i] && oks[3][i])
+            );
+            assert!(
+                at.iter()
+                    .any(|&i| subnormal(&i) && !oks[0][i] && !oks[2][i] && !oks[3][i])
             );
             let untouched = |i: usize| {
                 locals[i] == placeholder
                     && from_prims[i] == placeholder
                     && coeffs[i] == model.nonconservative(&placeholder)
+                    && speeds[i] == (-1.0, -1.0)
             };
             let outside = (0..n).filter(|i| i % 2 == 1);
             assert!(
@@ -471,7 +525,7 @@ pub(crate) mod tests {
             assert!(
                 at.iter()
                     .filter(|&&i| !oks[0][i])
-                    .all(|&i| locals[i] == placeholder)
+                    .all(|&i| locals[i] == placeholder && speeds[i] == (-1.0, -1.0))
             );
         }
     }

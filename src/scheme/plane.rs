@@ -1,7 +1,7 @@
 //! The 2D plane driver: dimensional splitting over a uniform Cartesian grid, every
 //! grid line swept by the same 1D scheme as [`super::Simulation`].
 
-use std::sync::Arc;
+use std::sync::{Arc, Mutex, MutexGuard, PoisonError};
 
 use rayon::prelude::*;
 
@@ -184,6 +184,69 @@ impl<S> Buffers<S> {
     }
 }
 
+/// The line buffers of the sweeps' tasks ([`LineSweep`] and a tile of gathered states),
+/// kept from sweep to sweep: a fresh one per task grew its dozen line-sized buffers
+/// again, about 1–2 MB written for lines of 700 cells, in each of the 16 or so tasks
+/// that rayon splits a sweep into on two threads (`docs/performance.md`, change 36).
+/// At most one per thread is in use at a time; a clone of the simulation starts with
+/// none.
+#[derive(Debug)]
+struct Recycled<V>(Mutex<Vec<V>>);
+
+impl<V> Default for Recycled<V> {
+    fn default() -> Self {
+        Recycled(Mutex::new(Vec::new()))
+    }
+}
+
+impl<V> Clone for Recycled<V> {
+    fn clone(&self) -> Self {
+        Recycled::default()
+    }
+}
+
+impl<V: Default> Recycled<V> {
+    /// A kept value, or a new one; it comes back when the guard is dropped.
+    fn take(&self) -> Taken<'_, V> {
+        let value = self.lock().pop().unwrap_or_default();
+        Taken {
+            from: self,
+            value: Some(value),
+        }
+    }
+
+    /// The kept values (a panic elsewhere while they were locked leaves them usable: a
+    /// push or a pop is never interrupted half-done).
+    fn lock(&self) -> MutexGuard<'_, Vec<V>> {
+        self.0.lock().unwrap_or_else(PoisonError::into_inner)
+    }
+}
+
+/// A sweep task's buffers: its [`LineSweep`], and the states of the lines it gathers.
+type TaskBuffers<T, M> = (LineSweep<T, M>, Vec<<M as Model<T>>::State>);
+
+/// A value taken from a [`Recycled`], returned to it on drop.
+struct Taken<'a, V: Default> {
+    from: &'a Recycled<V>,
+    /// Always `Some` until the drop.
+    value: Option<V>,
+}
+
+impl<V: Default> Taken<'_, V> {
+    /// The value.
+    fn get(&mut self) -> &mut V {
+        self.value.get_or_insert_with(V::default)
+    }
+}
+
+impl<V: Default> Drop for Taken<'_, V> {
+    fn drop(&mut self) {
+        if let Some(v) = self.value.take() {
+            self.from.lock().push(v);
+        }
+    }
+}
+
 /// The work vectors of two sweeps: the result, and scratch states.
 type SweepBuffers<'a, S> = (&'a mut Vec<S>, &'a mut Vec<S>);
 
@@ -323,6 +386,8 @@ pub struct PlaneSimulation<T: Real, M: Model<T>, R, X> {
     recoveries: usize,
     /// Grid-sized work vectors, recycled from step to step.
     buffers: Buffers<M::State>,
+    /// The line buffers of the sweeps' tasks, recycled from sweep to sweep.
+    sweeps: Recycled<TaskBuffers<T, M>>,
 }
 
 impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
@@ -465,6 +530,7 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
             safety: Safety::default(),
             recoveries: 0,
             buffers: Buffers::default(),
+            sweeps: Recycled::default(),
         };
         sim.exchange_halos(&mut stored, Axis::X);
         sim.states = stored;
@@ -1238,8 +1304,9 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
             .par_chunks_mut(tile * len)
             .enumerate()
             .map_init(
-                || (LineSweep::default(), Vec::new()),
-                |(line, gathered), (t, o)| {
+                || self.sweeps.take(),
+                |taken, (t, o)| {
+                    let (line, gathered) = taken.get();
                     let first = t * tile;
                     if held != axis {
                         gathered.resize(o.len(), M::State::zeros());
@@ -1603,5 +1670,24 @@ mod tests {
         let (da, db) = (a.advance(1.0).unwrap(), b.advance(1.0).unwrap());
         assert_eq!(da, db);
         assert_eq!(a.states(), b.states());
+    }
+
+    /// A recycled value comes back with what was left in it, one per task running at
+    /// once; a clone of the pool starts empty.
+    #[test]
+    fn recycled_line_buffers_come_back() {
+        let pool: Recycled<Vec<u8>> = Recycled::default();
+        {
+            let (mut a, mut b) = (pool.take(), pool.take());
+            a.get().push(1);
+            b.get().push(2);
+        }
+        assert_eq!(pool.lock().len(), 2);
+        let mut again = pool.take();
+        assert!(matches!(again.get().as_slice(), [1] | [2]));
+        assert_eq!(pool.lock().len(), 1);
+        drop(again);
+        assert_eq!(pool.lock().len(), 2);
+        assert!(pool.clone().lock().is_empty());
     }
 }

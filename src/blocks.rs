@@ -16,8 +16,8 @@
 use crate::Real;
 use std::mem::MaybeUninit;
 
-/// Cells per block: 32 cells' columns of inputs and results take about 7 kB (`f64`),
-/// well inside the first-level cache.
+/// Cells per block: 32 cells' columns of inputs and results take about 7 kB (`f64`) for
+/// a conversion and 14 kB for a batch of faces, inside the first-level cache.
 const BLOCK: usize = 32;
 
 /// `C` columns of a block: component `k` of cell `j` at `[k][j]`. They start

@@ -190,8 +190,13 @@ impl<S> Buffers<S> {
 /// that rayon splits a sweep into on two threads (`docs/performance.md`, change 36).
 /// At most one per thread is in use at a time; a clone of the simulation starts with
 /// none.
-#[derive(Debug)]
 struct Recycled<V>(Mutex<Vec<V>>);
+
+impl<V> std::fmt::Debug for Recycled<V> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "Recycled({} kept)", self.lock().len())
+    }
+}
 
 impl<V> Default for Recycled<V> {
     fn default() -> Self {
@@ -205,13 +210,16 @@ impl<V> Clone for Recycled<V> {
     }
 }
 
-impl<V: Default> Recycled<V> {
+impl<V> Recycled<V> {
     /// A kept value, or a new one; it comes back when the guard is dropped.
-    fn take(&self) -> Taken<'_, V> {
-        let value = self.lock().pop().unwrap_or_default();
+    fn take(&self) -> Taken<'_, V>
+    where
+        V: Default,
+    {
+        let kept = self.lock().pop();
         Taken {
             from: self,
-            value: Some(value),
+            value: Some(kept.unwrap_or_default()),
         }
     }
 
@@ -233,7 +241,7 @@ struct Taken<'a, V: Default> {
 }
 
 impl<V: Default> Taken<'_, V> {
-    /// The value.
+    /// The value (`value` is `Some` until the drop; the default is never made).
     fn get(&mut self) -> &mut V {
         self.value.get_or_insert_with(V::default)
     }
@@ -1101,8 +1109,9 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
     }
 
     /// The relaxations with `dt` (the step ending at `t_new`) on every cell of `states`
-    /// (held in frame `axis`), then their validation (`sample`: any valid local state),
-    /// each line converted right after its relaxation, while it is in the caches.
+    /// (held in frame `axis`), then their validation (`sample`: any valid local state,
+    /// for the sweeps that follow), each line validated right after its relaxation,
+    /// while it is in the caches ([`PlaneSimulation::convert_line`]).
     ///
     /// Every cell is relaxed, changed or not. The 1D driver remembers each cell's last
     /// relaxation ([`super::memo`]); in 2D, where that memo is two grid-sized arrays of
@@ -1575,12 +1584,21 @@ mod tests {
 
     /// Copper (the left half) in air at rest, 8 × 3 cells, the impact relaxations.
     fn copper_in_air() -> Sim {
+        copper_in_air_on((8, 3), Reconstruction::FirstOrder, 1)
+    }
+
+    /// Copper (the left half) in air at rest, `nx × ny` cells of 1 mm, the impact
+    /// relaxations, with the reconstruction and the threads given.
+    fn copper_in_air_on(
+        (nx, ny): (usize, usize),
+        reconstruction: Reconstruction,
+        threads: usize,
+    ) -> Sim {
         let cu: Solid = presets::copper(presets::COPPER_YIELD_IMPACT).unwrap();
         let model = SolidFluid::new(cu, presets::air() as Fluid);
-        let (nx, ny) = (8, 3);
         let grid = Grid2::new(
-            Grid::new(0.0, 8e-3, nx).unwrap(),
-            Grid::new(0.0, 3e-3, ny).unwrap(),
+            Grid::new(0.0, nx as f64 * 1e-3, nx).unwrap(),
+            Grid::new(0.0, ny as f64 * 1e-3, ny).unwrap(),
         );
         let states = (0..nx * ny)
             .map(|c| {
@@ -1592,11 +1610,11 @@ mod tests {
             })
             .collect();
         let settings = PlaneSettings {
-            reconstruction: Reconstruction::FirstOrder,
+            reconstruction,
             cfl: 0.5,
             boundaries: PlaneBoundaries::all(Boundary::Transmissive),
             splitting: Splitting::Alternating,
-            threads: Some(1),
+            threads: Some(threads),
             geometry: Geometry::Planar,
         };
         Sim::new(model, Hllc, impact_relaxations(), grid, settings, states).unwrap()
@@ -1670,6 +1688,39 @@ mod tests {
         let (da, db) = (a.advance(1.0).unwrap(), b.advance(1.0).unwrap());
         assert_eq!(da, db);
         assert_eq!(a.states(), b.states());
+    }
+
+    /// The line buffers that the sweeps' tasks recycle carry nothing into later sweeps:
+    /// a simulation whose buffers have swept lines of both lengths (MUSCL, two threads,
+    /// a grid longer than it is wide) and a clone of it, which starts with none, take the
+    /// same next steps to the bit.
+    #[test]
+    fn recycled_line_buffers_change_no_result() {
+        let muscl = Reconstruction::Muscl(crate::scheme::Limiter::Minmod);
+        let mut sim = copper_in_air_on((24, 10), muscl, 2);
+        // Velocities that differ from cell to cell: slopes everywhere.
+        for (c, s) in sim.states_mut().iter_mut().enumerate() {
+            let wave = (0.7 * c as f64).sin();
+            s[2] *= 1.0 + 0.5 * wave;
+            s[3] *= 1.0 - 0.5 * wave;
+        }
+        for _ in 0..3 {
+            sim.advance(1.0).unwrap();
+        }
+        let mut fresh = sim.clone();
+        assert!(fresh.sweeps.lock().is_empty() && !sim.sweeps.lock().is_empty());
+        for _ in 0..2 {
+            let (a, b) = (sim.advance(1.0).unwrap(), fresh.advance(1.0).unwrap());
+            assert_eq!(a.to_bits(), b.to_bits());
+        }
+        let bits = |s: &Sim| -> Vec<u64> {
+            s.states()
+                .iter()
+                .flat_map(|v| v.iter().map(|x| x.to_bits()))
+                .collect()
+        };
+        assert_eq!(bits(&sim), bits(&fresh));
+        assert_ne!(sim.states(), copper_in_air_on((24, 10), muscl, 2).states());
     }
 
     /// A recycled value comes back with what was left in it, one per task running at

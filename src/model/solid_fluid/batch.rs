@@ -25,7 +25,8 @@ use std::convert::Infallible;
 /// Runs `convert` on the items of `inputs` named by `at` ([`in_blocks`]): `gather`
 /// gives an item's inputs, `convert` a cell's results and flag, and `scatter` writes a
 /// cell's results into its entry of `out` where its flag is set (field by field: a
-/// whole local state built first and then copied costs a copy of 256 bytes). Every other cell goes through `redo`, the scalar conversion, which
+/// whole local state built first and then copied costs a copy of 256 bytes). Every
+/// other cell goes through `redo`, the scalar conversion, which
 /// writes only a success and returns whether it succeeded: a rejection is then the
 /// scalar code's by construction, and rejected cells are rare.
 #[inline(always)]
@@ -414,7 +415,8 @@ pub(crate) mod tests {
     }
 
     /// Each batched conversion gives, cell by cell, the bits and the success of the
-    /// scalar one (for the signal speeds, those of the scalar local state), on AVX2 (the kernel the schemes run) and on baseline code.
+    /// scalar one (for the signal speeds, those of the scalar local state), on AVX2 (the
+    /// kernel the schemes run) and on baseline code.
     #[test]
     fn batched_conversions_give_the_scalar_bits() {
         let cu: Solid = presets::copper(presets::COPPER_YIELD_IMPACT).unwrap();

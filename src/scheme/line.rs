@@ -577,28 +577,13 @@ pub(crate) fn convert_all<T: Real, M: Model<T>>(
     );
 }
 
-/// The signal speeds ([`Model::signal_speeds_of_state_at`]) of `states` into `out`, as
-/// [`convert_all`] converts them.
-#[inline(always)]
-pub(crate) fn signal_speeds_all<T: Real, M: Model<T>>(
-    model: &M,
-    states: &[M::State],
-    out: &mut [(T, T)],
-    scratch: (&mut Vec<usize>, &mut Vec<bool>),
-) {
-    every_cell(
-        states,
-        out,
-        scratch,
-        #[inline(always)]
-        |s, at, o, ok| model.signal_speeds_of_state_at(s, at, o, ok),
-    );
-}
-
 /// `batch(states, at, out, ok)` with `at` every cell of `states` and `ok` cleared,
-/// compiled for the widest instruction set ([`super::isa`]).
+/// compiled for the widest instruction set ([`super::isa`]): a batched method of
+/// [`Model`] run on a whole line. `batch` must be a closure passed by value (one passed
+/// by reference is called out of line, compiled without AVX2; `docs/performance.md`,
+/// change 33).
 #[inline(always)]
-fn every_cell<S, O>(
+pub(crate) fn every_cell<S, O>(
     states: &[S],
     out: &mut [O],
     (at, ok): (&mut Vec<usize>, &mut Vec<bool>),

@@ -6,7 +6,7 @@ use std::sync::{Arc, Mutex, MutexGuard, PoisonError};
 use rayon::prelude::*;
 
 use super::axisymmetric::{self, Geometry};
-use super::line::{GHOSTS, LineLocals, LineSweep, Numerics, relax, signal_speeds_all};
+use super::line::{GHOSTS, LineLocals, LineSweep, Numerics, every_cell, relax};
 use super::{
     Boundary, Grid, Reconstruction, Safety, TimeStepping, check_cfl, check_periodic_pair,
     check_stop, checked_step, with_safety,
@@ -275,7 +275,7 @@ struct Validated<T, L> {
 }
 
 /// A thread's buffers for the validation of one line: its cells' signal speeds, and the
-/// scratch of [`signal_speeds_all`].
+/// scratch of [`every_cell`].
 type LineScratch<T> = (Vec<(T, T)>, Vec<usize>, Vec<bool>);
 
 /// The failed cells (in order) and the largest speeds of the lines of a conversion, in
@@ -1389,7 +1389,7 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
     }
 
     /// Validates every cell of `states`, in parallel lines of `chunk` cells, each
-    /// validated together ([`signal_speeds_all`]) into a line-sized buffer of its thread.
+    /// validated together ([`Model::signal_speeds_of_state_at`], [`every_cell`]) into a line-sized buffer of its thread.
     /// Returns the cells whose conversion to a local state fails, in order, and the
     /// largest `|u| + c` and `|v| + c` of the others. Nothing grid-sized is written
     /// (`docs/performance.md`, change 28), and no local state is assembled (change 35).
@@ -1413,7 +1413,13 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
         (speeds_of, at, ok): &mut LineScratch<T>,
     ) -> (Vec<usize>, (T, T)) {
         speeds_of.resize(line.len(), (T::zero(), T::zero()));
-        signal_speeds_all(&self.model, line, speeds_of, (at, ok));
+        every_cell(
+            line,
+            speeds_of,
+            (at, ok),
+            #[inline(always)]
+            |s, at, o, ok| self.model.signal_speeds_of_state_at(s, at, o, ok),
+        );
         let mut failed = Vec::new();
         let mut speeds = (T::zero(), T::zero());
         for (i, (&(normal, tangential), &good)) in speeds_of.iter().zip(ok.iter()).enumerate() {

@@ -1111,7 +1111,7 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
     /// The relaxations with `dt` (the step ending at `t_new`) on every cell of `states`
     /// (held in frame `axis`), then their validation (`sample`: any valid local state,
     /// for the sweeps that follow), each line validated right after its relaxation,
-    /// while it is in the caches ([`PlaneSimulation::convert_line`]).
+    /// while it is in the caches ([`PlaneSimulation::validate_line`]).
     ///
     /// Every cell is relaxed, changed or not. The 1D driver remembers each cell's last
     /// relaxation ([`super::memo`]); in 2D, where that memo is two grid-sized arrays of
@@ -1131,7 +1131,7 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
             .enumerate()
             .map_init(LineScratch::default, |scratch, (k, line)| {
                 relax(&num, line, dt, &mut scratch.1)
-                    .map(|()| self.convert_line(line, k * len, scratch))
+                    .map(|()| self.validate_line(line, k * len, scratch))
                     .map_err(|(c, e)| Box::new((k, c, e)))
             })
             .collect();
@@ -1389,24 +1389,26 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
     }
 
     /// Validates every cell of `states`, in parallel lines of `chunk` cells, each
-    /// validated together ([`Model::signal_speeds_of_state_at`], [`every_cell`]) into a line-sized buffer of its thread.
-    /// Returns the cells whose conversion to a local state fails, in order, and the
-    /// largest `|u| + c` and `|v| + c` of the others. Nothing grid-sized is written
-    /// (`docs/performance.md`, change 28), and no local state is assembled (change 35).
-    fn convert(&self, states: &[M::State], chunk: usize) -> (Vec<usize>, (T, T)) {
+    /// validated together ([`Model::signal_speeds_of_state_at`], [`every_cell`]) into a
+    /// line-sized buffer of its thread. Returns the cells whose conversion to a local
+    /// state fails, in order, and the largest `|u| + c` and `|v| + c` of the others.
+    /// Nothing grid-sized is written (`docs/performance.md`, change 28), and no local
+    /// state is assembled (change 35).
+    fn validate_lines(&self, states: &[M::State], chunk: usize) -> (Vec<usize>, (T, T)) {
         let lines: Vec<_> = states
             .par_chunks(chunk)
             .enumerate()
             .map_init(LineScratch::default, |scratch, (k, line)| {
-                self.convert_line(line, k * chunk, scratch)
+                self.validate_line(line, k * chunk, scratch)
             })
             .collect();
         merge(lines)
     }
 
-    /// The validation of one line of [`PlaneSimulation::convert`], whose first cell is
-    /// cell `first` of the frame: the failed cells and the largest speeds of the others.
-    fn convert_line(
+    /// The validation of one line of [`PlaneSimulation::validate_lines`], whose first
+    /// cell is cell `first` of the frame: the failed cells and the largest speeds of the
+    /// others.
+    fn validate_line(
         &self,
         line: &[M::State],
         first: usize,
@@ -1440,7 +1442,7 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
         let first = states.first().ok_or_else(error)?;
         let sample = self.model.local_of_state(first).map_err(|_| error())?;
         let (_, len) = self.lines(axis);
-        let (failed, speeds) = self.convert(states, len);
+        let (failed, speeds) = self.validate_lines(states, len);
         failed
             .is_empty()
             .then_some(Validated {
@@ -1642,7 +1644,7 @@ mod tests {
         states[late][12] = -states[late][12];
         assert!(model.local_of_state(&states[late]).is_err());
         let repair = |states: &mut Vec<_>, time| {
-            let (failed, _) = sim.convert(states, 8);
+            let (failed, _) = sim.validate_lines(states, 8);
             sim.repair(states, Axis::X, time, failed)
         };
         repair(&mut states, 0.0).unwrap();

@@ -94,6 +94,44 @@ pub struct Mechanics<T> {
     pub sound_speed: T,
 }
 
+/// A stored state with the velocity and the stresses of its physical flux: what the
+/// MUSCL–Hancock predictor reads of its face states (spec §7.3, item 3), without the
+/// sound speed and the energies that the rest of a local state carries.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FluxState<T, S> {
+    /// The stored state `V`.
+    pub state: S,
+    /// Normal velocity `u` (m s⁻¹).
+    pub u: T,
+    /// Tangential velocity `v` (m s⁻¹).
+    pub v: T,
+    /// Mixture normal stress `sigma_11` (Pa).
+    pub sigma11: T,
+    /// Mixture shear stress `sigma_12` (Pa).
+    pub sigma12: T,
+}
+
+impl<T: Real, S: Vector<T>> FluxState<T, S> {
+    /// The flux state of a local state of `model`.
+    #[inline(always)]
+    pub fn of<M: Model<T, State = S>>(model: &M, local: &M::Local) -> Self {
+        let m = model.mechanics(local);
+        FluxState {
+            state: model.state(local),
+            u: m.u,
+            v: m.v,
+            sigma11: m.sigma11,
+            sigma12: m.sigma12,
+        }
+    }
+
+    /// The physical flux `F(V) = u V + stress_flux` ([`Model::flux`], with its bits).
+    #[inline(always)]
+    pub fn flux<M: Model<T, State = S>>(&self, model: &M) -> S {
+        self.state * self.u + model.stress_flux(self.sigma11, self.sigma12, self.u, self.v)
+    }
+}
+
 /// The HLLC star state on one side `K` of the contact (model spec §3.3).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Star<T> {
@@ -251,6 +289,24 @@ pub trait Model<T: Real>: Clone + Debug + Send + Sync + 'static {
         });
     }
 
+    /// The [`FluxState`] of [`Model::local`] of `prims[i]` for each `i` of `at`, into
+    /// `out[i]` and `ok[i]` as [`Model::local_at`], with the bits of the local state's:
+    /// the MUSCL–Hancock predictor needs of its face states only their stored states and
+    /// fluxes. The default converts each cell to its whole local state; a model overrides
+    /// it where less costs less ([`SolidFluid`] computes no sound speed).
+    #[inline(always)]
+    fn flux_states_at(
+        &self,
+        prims: &[Self::Prim],
+        at: &[usize],
+        out: &mut [FluxState<T, Self::State>],
+        ok: &mut [bool],
+    ) {
+        each_at(prims, at, (out, ok), |w| {
+            self.local(w).map(|l| FluxState::of(self, &l))
+        });
+    }
+
     /// The stored state of a local state.
     fn state(&self, local: &Self::Local) -> Self::State;
     /// The primitive variables of a local state.
@@ -262,11 +318,12 @@ pub trait Model<T: Real>: Clone + Debug + Send + Sync + 'static {
     /// momentum), `-(sigma_11 u + sigma_12 v)` (energy), zero elsewhere.
     fn stress_flux(&self, sigma11: T, sigma12: T, u: T, v: T) -> Self::State;
 
-    /// The physical flux `F(V) = u V + stress_flux`.
+    /// The physical flux `F(V) = u V + stress_flux` ([`FluxState::flux`], which the
+    /// MUSCL–Hancock predictor uses: a model that overrides this must give the same
+    /// bits).
     #[inline]
     fn flux(&self, local: &Self::Local) -> Self::State {
-        let m = self.mechanics(local);
-        self.state(local) * m.u + self.stress_flux(m.sigma11, m.sigma12, m.u, m.v)
+        FluxState::of(self, local).flux(self)
     }
 
     /// The non-conservative coefficients `(H, K)` of (50) (zero in the `U` components).

@@ -10,7 +10,7 @@ use super::phase::{
     check_finite, check_fraction, check_positive, fluid_jump, phase_pressure, star_energy,
     two_phase_axisymmetric_source, two_phase_momenta, two_phase_with_tangential_velocity,
 };
-use super::{GhostFluid, Mechanics, Model, Profile, Star, Wall};
+use super::{FluxState, GhostFluid, Mechanics, Model, Profile, Star, Wall};
 use crate::eos::{HydroEos, StiffenedGas};
 use crate::error::check_param;
 use crate::material::hugoniot::PhaseJump;
@@ -358,6 +358,15 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> SolidFluid<T, E, S> {
     /// included), given the solid's specific shear energy `ee` and deviator `dev` at them.
     #[inline(always)]
     fn assemble(&self, w: &SVector<T, 12>, ee: T, dev: &PlaneDeviator<T>) -> SolidFluidLocal<T> {
+        let (state, phase_energy, energy) = self.assembled_state(w, ee);
+        self.finish(w, dev, state, phase_energy, energy)
+    }
+
+    /// The stored state of checked primitive variables `w`, given the solid's specific
+    /// shear energy `ee` at them, with the phases' full specific energies `(e_s, e_g)`
+    /// and the specific total energy `E`.
+    #[inline(always)]
+    fn assembled_state(&self, w: &SVector<T, 12>, ee: T) -> (SVector<T, 13>, [T; 2], T) {
         let (a_s, rs, rg, u, v, ps, pg) = (w[0], w[1], w[2], w[3], w[4], w[5], w[6]);
         let (eos_s, eos_g) = (self.solid.eos(), self.fluid.eos());
         let (ms, mg) = (a_s * rs, (T::one() - a_s) * rg);
@@ -369,7 +378,7 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> SolidFluid<T, E, S> {
             w,
             [ms, mg, rho * u, rho * v, rho * energy, ms * es, mg * eg],
         );
-        self.finish(w, dev, state, [es, eg], energy)
+        (state, [es, eg], energy)
     }
 
     /// The local state of stored state `s` from its `prim_with_shear`: the total energy
@@ -659,6 +668,18 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> Model<T> for SolidFluid<T, E, S
         ok: &mut [bool],
     ) {
         self.local_batch(prims, at, out, ok);
+    }
+
+    /// The stored state and stresses of [`Model::local_at`], without its sound speed.
+    #[inline(always)]
+    fn flux_states_at(
+        &self,
+        prims: &[Self::Prim],
+        at: &[usize],
+        out: &mut [FluxState<T, Self::State>],
+        ok: &mut [bool],
+    ) {
+        self.flux_state_batch(prims, at, out, ok);
     }
 
     #[inline(always)]

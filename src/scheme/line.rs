@@ -5,7 +5,7 @@
 use super::isa::widest;
 use super::memo::{MemoSlices, forget, recall_unchanged, remember};
 use super::{Boundary, Limiter, Reconstruction};
-use crate::model::{GhostFluid, Model, Vector};
+use crate::model::{FluxState, GhostFluid, Model, Vector};
 use crate::relax::Relaxation;
 use crate::riemann::{FaceFlux, RiemannSolver};
 use crate::{Real, StateError};
@@ -81,8 +81,8 @@ struct HancockBuffers<T: Real, M: Model<T>> {
     at: Vec<usize>,
     /// `W - δW/2` and `W + δW/2`.
     face_prims: [Vec<M::Prim>; 2],
-    /// Their local states.
-    face_locals: [Vec<M::Local>; 2],
+    /// Their stored states and fluxes ([`Model::flux_states_at`]).
+    face_states: [Vec<FluxState<T, M::State>>; 2],
     /// The predicted states `V^{-,n+1/2}`, `V^{+,n+1/2}`.
     predicted: [Vec<M::State>; 2],
     /// Their mean.
@@ -96,7 +96,7 @@ impl<T: Real, M: Model<T>> Default for HancockBuffers<T, M> {
         HancockBuffers {
             at: Vec::new(),
             face_prims: [Vec::new(), Vec::new()],
-            face_locals: [Vec::new(), Vec::new()],
+            face_states: [Vec::new(), Vec::new()],
             predicted: [Vec::new(), Vec::new()],
             mean: Vec::new(),
             ok: [Vec::new(), Vec::new()],
@@ -108,9 +108,10 @@ impl<T: Real, M: Model<T>> HancockBuffers<T, M> {
     /// Makes every buffer at least `len` long (new entries are placeholders).
     fn grow(&mut self, len: usize, local: &M::Local, model: &M) {
         let (w, s) = (model.prim_of(local), model.state(local));
+        let f = FluxState::of(model, local);
         for k in 0..2 {
             self.face_prims[k].resize(len, w);
-            self.face_locals[k].resize(len, *local);
+            self.face_states[k].resize(len, f);
             self.predicted[k].resize(len, s);
             self.ok[k].resize(len, false);
         }
@@ -277,7 +278,7 @@ impl<T: Real, M: Model<T>> LineSweep<T, M> {
     /// 1. the limited slopes `δW`; a cell with all slopes zero keeps its first-order
     ///    values (its face states are the centre's and the predictor's correction is
     ///    exactly zero), and so does a cell next to a material interface under sliding;
-    /// 2. the local states of `W ± δW/2`;
+    /// 2. the stored states and fluxes of `W ± δW/2` ([`Model::flux_states_at`]);
     /// 3. the predicted states `V^{±,n+1/2}`;
     /// 4. their local states, the face states;
     /// 5. `H`, `K` at the mean of the two predicted states.
@@ -333,19 +334,18 @@ impl<T: Real, M: Model<T>> LineSweep<T, M> {
         let half = T::lit(0.5);
         let at = &mut h.at;
         let [ok_m, ok_p] = &mut h.ok;
-        let [lm, lp] = &mut h.face_locals;
-        model.local_at(&h.face_prims[0], at, lm, ok_m);
-        model.local_at(&h.face_prims[1], at, lp, ok_p);
+        let [fm, fp] = &mut h.face_states;
+        model.flux_states_at(&h.face_prims[0], at, fm, ok_m);
+        model.flux_states_at(&h.face_prims[1], at, fp, ok_p);
         at.retain(|&e| ok_m[e] && ok_p[e]);
         let [vm, vp] = &mut h.predicted;
         for &e in at.iter() {
             let (hh, kk) = coeffs[e];
-            let (mm, mp) = (model.mechanics(&lm[e]), model.mechanics(&lp[e]));
+            let (m, p) = (&fm[e], &fp[e]);
             let corr =
-                (model.flux(&lm[e]) - model.flux(&lp[e]) + hh * (mm.u - mp.u) + kk * (mm.v - mp.v))
-                    * half_step;
-            vm[e] = model.state(&lm[e]) + corr;
-            vp[e] = model.state(&lp[e]) + corr;
+                (m.flux(model) - p.flux(model) + hh * (m.u - p.u) + kk * (m.v - p.v)) * half_step;
+            vm[e] = m.state + corr;
+            vp[e] = p.state + corr;
         }
         // Straight into the face-state buffers: their contents do not matter where the
         // cell is not flagged.

@@ -16,7 +16,7 @@ use crate::Real;
 use crate::blocks::in_blocks;
 use crate::eos::HydroEos;
 use crate::model::phase::hugoniot_star_energy;
-use crate::model::{Model, signal_speeds, write_ok};
+use crate::model::{FluxState, Model, signal_speeds, write_ok};
 use crate::riemann::{FaceFlux, Hllc, RiemannSolver, davis_speeds};
 use crate::shear::ShearEnergy;
 use nalgebra::SVector;
@@ -246,6 +246,63 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> SolidFluid<T, E, S> {
         );
     }
 
+    /// `Model::flux_states_at`: the arithmetic of `local_batch` without the sound speed
+    /// and the rest of the local state; the stresses are those of
+    /// `SolidFluidLocal::sigma11` and `sigma12`.
+    #[inline(always)]
+    pub(super) fn flux_state_batch(
+        &self,
+        prims: &[SVector<T, 12>],
+        at: &[usize],
+        out: &mut [FluxState<T, SVector<T, 13>>],
+        ok: &mut [bool],
+    ) {
+        convert_in_blocks(
+            prims,
+            at,
+            (out, ok),
+            #[inline(always)]
+            |w| w.data.0[0],
+            #[inline(always)]
+            |w| {
+                let w = SVector::from(w);
+                let admissible = self.local_test(&w);
+                let (ee, dev, exact) = self
+                    .solid
+                    .shear()
+                    .plane_energy_and_stress_branchless(w[1], &Self::finger(&w));
+                let (st, _, _) = self.assembled_state(&w, ee);
+                let a_s = w[0];
+                let sigma11 = a_s * (dev.s11 - w[5]) - (T::one() - a_s) * w[6];
+                let computed = [
+                    st[0],
+                    st[1],
+                    st[2],
+                    st[3],
+                    st[4],
+                    st[11],
+                    st[12],
+                    sigma11,
+                    a_s * dev.s12,
+                ];
+                (computed, admissible & exact)
+            },
+            #[inline(always)]
+            |w, r, o| {
+                let c = |k: usize| r[k];
+                *o = FluxState {
+                    state: state_of_prim(w, [c(0), c(1), c(2), c(3), c(4), c(5), c(6)]),
+                    u: w[3],
+                    v: w[4],
+                    sigma11: c(7),
+                    sigma12: c(8),
+                };
+            },
+            #[inline(always)]
+            |w, o| write_ok(self.local(w).map(|l| FluxState::of(self, &l)), o),
+        );
+    }
+
     /// `Model::local_of_state_at`.
     #[inline(always)]
     pub(super) fn local_of_state_batch(
@@ -415,8 +472,8 @@ pub(crate) mod tests {
     }
 
     /// Each batched conversion gives, cell by cell, the bits and the success of the
-    /// scalar one (for the signal speeds, those of the scalar local state), on AVX2 (the
-    /// kernel the schemes run) and on baseline code.
+    /// scalar one (for the signal speeds and the flux states, those of the scalar local
+    /// state), on AVX2 (the kernel the schemes run) and on baseline code.
     #[test]
     fn batched_conversions_give_the_scalar_bits() {
         let cu: Solid = presets::copper(presets::COPPER_YIELD_IMPACT).unwrap();
@@ -442,29 +499,26 @@ pub(crate) mod tests {
             let mut from_prims = vec![placeholder; n];
             let mut coeffs = vec![model.nonconservative(&placeholder); n];
             let mut speeds = vec![(-1.0, -1.0); n];
-            let mut oks = [
-                vec![false; n],
-                vec![false; n],
-                vec![false; n],
-                vec![false; n],
-            ];
+            let mut flux_states = vec![FluxState::of(&model, &placeholder); n];
+            let mut oks = [(); 5].map(|()| vec![false; n]);
             let mut go = || {
-                let [a, b, c, d] = &mut oks;
+                let [a, b, c, d, e] = &mut oks;
                 model.local_of_state_at(&states, &at, &mut locals, a);
                 model.local_at(&prims, &at, &mut from_prims, b);
                 model.nonconservative_of_state_at(&states, &at, &mut coeffs, c);
                 model.signal_speeds_of_state_at(&states, &at, &mut speeds, d);
+                model.flux_states_at(&prims, &at, &mut flux_states, e);
             };
             if avx2 {
                 crate::scheme::isa::widest(&mut go);
             } else {
                 go();
             }
-            (locals, from_prims, coeffs, speeds, oks)
+            (locals, from_prims, coeffs, speeds, flux_states, oks)
         };
         let bits = |l: &SolidFluidLocal<f64>| format!("{:?}", l.state.map(f64::to_bits));
         for avx2 in [true, false] {
-            let (locals, from_prims, coeffs, speeds, oks) = run(avx2);
+            let (locals, from_prims, coeffs, speeds, flux_states, oks) = run(avx2);
             let (mut good, mut bad) = (0, 0);
             for &i in &at {
                 let scalar = model.local_of_state(&states[i]);
@@ -495,6 +549,19 @@ pub(crate) mod tests {
                     let bits = |(a, b): (f64, f64)| (a.to_bits(), b.to_bits());
                     assert_eq!(bits(speeds[i]), bits(expected), "cell {i}");
                 }
+                // The state and stresses of the scalar local state, to the bit.
+                let scalar = model.local(&prims[i]);
+                assert_eq!(oks[4][i], scalar.is_ok(), "cell {i}");
+                if let Ok(l) = scalar {
+                    let expected = FluxState::of(&model, &l);
+                    let f = &flux_states[i];
+                    let bits = |f: &FluxState<f64, SVector<f64, 13>>| {
+                        let mut b: Vec<u64> = f.state.iter().map(|x| x.to_bits()).collect();
+                        b.extend([f.u, f.v, f.sigma11, f.sigma12].map(f64::to_bits));
+                        b
+                    };
+                    assert_eq!(bits(f), bits(&expected), "cell {i}");
+                }
             }
             // Both outcomes were exercised, the inexact path too, and the cells outside
             // `at` were not touched.
@@ -516,6 +583,7 @@ pub(crate) mod tests {
                     && from_prims[i] == placeholder
                     && coeffs[i] == model.nonconservative(&placeholder)
                     && speeds[i] == (-1.0, -1.0)
+                    && flux_states[i] == FluxState::of(&model, &placeholder)
             };
             let outside = (0..n).filter(|i| i % 2 == 1);
             assert!(

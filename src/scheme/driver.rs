@@ -36,6 +36,8 @@ pub struct Simulation<T: Real, M: Model<T>, R, X> {
     interior: Option<Vec<M::Local>>,
     /// Scratch buffers of the line sweep, reused every step.
     line: LineSweep<T, M>,
+    /// The states the step being taken writes, exchanged with `states` when it succeeds.
+    next: Vec<M::State>,
     /// The local states of the step before the last, overwritten by the next step's
     /// (a fresh vector of a large grid would be mapped page by page again each step).
     retired: Vec<M::Local>,
@@ -97,6 +99,7 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>> Simulati
             steps: 0,
             interior: None,
             line: LineSweep::default(),
+            next: Vec::new(),
             retired: Vec::new(),
             relaxed: Memo::default(),
             safety: Safety::default(),
@@ -280,27 +283,30 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>> Simulati
             reconstruction: self.reconstruction,
         };
         let mut line = std::mem::take(&mut self.line);
+        let mut next = std::mem::take(&mut self.next);
+        next.resize(n, M::State::zeros());
         line.sweep(
             &num,
-            &self.states,
+            (&self.states, &mut next),
             LineLocals::Given(&interior),
             self.boundaries,
             dt / self.grid.dx(),
         );
+        self.line = line;
         let relaxed = if self.relaxation.independent_of_dt() {
             let memo = self.relaxed.slices_mut(n, unknown_state(), unknown_state());
-            relax_remembering(&num, &mut line.next, dt, memo)
+            relax_remembering(&num, &mut next, dt, memo)
         } else {
-            relax(&num, &mut line.next, dt, &mut Vec::new())
+            relax(&num, &mut next, dt, &mut Vec::new())
         };
         let mut locals = std::mem::take(&mut self.retired);
         let result = relaxed
             .map_err(|(i, e)| Error::from(e.at_cell(&[i]).at_time(t_new.to_f64_lossy())))
-            .and_then(|()| self.validate_into(&line.next, t_new, &mut locals));
+            .and_then(|()| self.validate_into(&next, t_new, &mut locals));
         match result {
             Ok(()) => {
-                std::mem::swap(&mut self.states, &mut line.next);
-                self.line = line;
+                std::mem::swap(&mut self.states, &mut next);
+                self.next = next;
                 self.interior = Some(locals);
                 self.retired = interior;
                 self.time = t_new;
@@ -309,7 +315,7 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>> Simulati
                 Ok(dt)
             }
             Err(e) => {
-                self.line = line;
+                self.next = next;
                 self.interior = Some(interior);
                 self.retired = locals;
                 Err(e)

@@ -67,8 +67,6 @@ pub(crate) struct LineSweep<T: Real, M: Model<T>> {
     solved: Vec<usize>,
     /// The MUSCL–Hancock stages' work buffers.
     hancock: HancockBuffers<T, M>,
-    /// The line after the sweep and the relaxations.
-    pub next: Vec<M::State>,
     /// The scratch of the conversion of the line ([`LineLocals::Converted`]).
     converting: (Vec<usize>, Vec<bool>),
 }
@@ -133,7 +131,6 @@ impl<T: Real, M: Model<T>> Default for LineSweep<T, M> {
             ghost: Vec::new(),
             solved: Vec::new(),
             hancock: HancockBuffers::default(),
-            next: Vec::new(),
             converting: (Vec::new(), Vec::new()),
         }
     }
@@ -141,19 +138,21 @@ impl<T: Real, M: Model<T>> Default for LineSweep<T, M> {
 
 impl<T: Real, M: Model<T>> LineSweep<T, M> {
     /// One hyperbolic step of the line `states` (with the local states `interior`) into
-    /// `self.next`, with `ratio = dt / dx`; the relaxations are the caller's. Compiled
-    /// for the processor's widest instruction set ([`super::isa`]).
+    /// `next`, as long as `states`, with `ratio = dt / dx`; the relaxations are the
+    /// caller's. Compiled for the processor's widest instruction set ([`super::isa`]).
+    /// The 2D sweeps pass their part of the grid's result: a line buffer copied there
+    /// afterwards cost 2–5 % of a step in `memmove` (`docs/performance.md`, change 38).
     pub fn sweep<R: RiemannSolver<T, M>, X>(
         &mut self,
         num: &Numerics<'_, M, R, X>,
-        states: &[M::State],
+        (states, next): (&[M::State], &mut [M::State]),
         interior: LineLocals<'_, M::Local>,
         boundaries: [Boundary; 2],
         ratio: T,
     ) {
         widest(
             #[inline(always)]
-            || self.sweep_inlined(num, states, interior, boundaries, ratio),
+            || self.sweep_inlined(num, (states, next), interior, boundaries, ratio),
         );
     }
 
@@ -163,18 +162,23 @@ impl<T: Real, M: Model<T>> LineSweep<T, M> {
     fn sweep_inlined<R: RiemannSolver<T, M>, X>(
         &mut self,
         num: &Numerics<'_, M, R, X>,
-        states: &[M::State],
+        (states, next): (&[M::State], &mut [M::State]),
         interior: LineLocals<'_, M::Local>,
         boundaries: [Boundary; 2],
         ratio: T,
     ) {
+        assert_eq!(
+            next.len(),
+            states.len(),
+            "a sweep's result is as long as its line"
+        );
         let model = num.model;
         self.fill_ghosts(model, states, interior, boundaries);
         self.reconstruct(model, num.reconstruction, ratio * T::lit(0.5));
         self.solve_faces(model, num.riemann, states.len());
-        self.update(states, ratio);
+        self.update(states, next, ratio);
         if model.sliding().is_some() {
-            self.correct_crossed_cells(model, states);
+            self.correct_crossed_cells(model, states, next);
         }
     }
 
@@ -232,8 +236,6 @@ impl<T: Real, M: Model<T>> LineSweep<T, M> {
         self.coeffs.reserve(extended);
         self.solid.clear();
         self.solid.reserve(extended);
-        self.next.clear();
-        self.next.reserve(n);
         let (lo, hi) = (GHOSTS, GHOSTS + n);
         match interior {
             LineLocals::Given(given) => {
@@ -431,41 +433,39 @@ impl<T: Real, M: Model<T>> LineSweep<T, M> {
 
     /// The update (49)–(50) into `next`.
     #[inline(always)]
-    fn update(&mut self, states: &[M::State], ratio: T) {
-        self.next.clear();
-        for (i, s) in states.iter().enumerate() {
+    fn update(&self, states: &[M::State], next: &mut [M::State], ratio: T) {
+        for (i, (s, out)) in states.iter().zip(next.iter_mut()).enumerate() {
             let (fl, fr) = (self.right_flux(i), &self.faces[i + 1]);
             let (h, k) = self.coeffs[i + GHOSTS];
-            self.next.push(
-                *s + (fl.flux - fr.flux + h * (fl.u - fr.u) + k * (fl.v_right - fr.v_left)) * ratio,
-            );
+            *out =
+                *s + (fl.flux - fr.flux + h * (fl.u - fr.u) + k * (fl.v_right - fr.v_left)) * ratio;
         }
     }
 
     /// Ghost-fluid step 3 (spec §4.2): a cell the interface crossed during the step takes
     /// the predicted tangential velocity of its upwind neighbour.
     #[inline(always)]
-    fn correct_crossed_cells(&mut self, model: &M, states: &[M::State]) {
-        let n = self.next.len();
+    fn correct_crossed_cells(&self, model: &M, states: &[M::State], next: &mut [M::State]) {
+        let n = next.len();
         let velocity = |s: &M::State| {
             let (rho, rho_u, rho_v) = model.momenta(s);
             (rho_u / rho, rho_v / rho)
         };
         let fixes: Vec<(usize, T)> = (0..n)
-            .filter(|&i| model.is_solid(&states[i]) != model.is_solid(&self.next[i]))
+            .filter(|&i| model.is_solid(&states[i]) != model.is_solid(&next[i]))
             .map(|i| {
-                let (u, _) = velocity(&self.next[i]);
+                let (u, _) = velocity(&next[i]);
                 let v = match (u > T::zero(), i) {
                     (true, 0) => model.mechanics(&self.locals[GHOSTS - 1]).v,
-                    (true, _) => velocity(&self.next[i - 1]).1,
+                    (true, _) => velocity(&next[i - 1]).1,
                     (false, _) if i + 1 == n => model.mechanics(&self.locals[n + GHOSTS]).v,
-                    (false, _) => velocity(&self.next[i + 1]).1,
+                    (false, _) => velocity(&next[i + 1]).1,
                 };
                 (i, v)
             })
             .collect();
         for (i, v) in fixes {
-            self.next[i] = model.set_tangential_velocity(&self.next[i], v);
+            next[i] = model.set_tangential_velocity(&next[i], v);
         }
     }
 }
@@ -711,15 +711,16 @@ mod tests {
         let ratio = 0.4 / 6000.0;
         let (mut widest, mut baseline) = (LineSweep::default(), LineSweep::default());
         let given = LineLocals::Given(&interior);
-        widest.sweep(&num, &states, given, boundaries, ratio);
-        baseline.sweep_inlined(&num, &states, given, boundaries, ratio);
-        let bits = |line: &LineSweep<f64, SolidFluid>| -> Vec<u64> {
-            line.next
-                .iter()
+        let n = states.len();
+        let (mut next_w, mut next_b) = (vec![states[0]; n], vec![states[0]; n]);
+        widest.sweep(&num, (&states, &mut next_w), given, boundaries, ratio);
+        baseline.sweep_inlined(&num, (&states, &mut next_b), given, boundaries, ratio);
+        let bits = |next: &[SVector<f64, 13>]| -> Vec<u64> {
+            next.iter()
                 .flat_map(|s| s.iter().map(|x| x.to_bits()))
                 .collect()
         };
-        assert_eq!(bits(&widest), bits(&baseline));
+        assert_eq!(bits(&next_w), bits(&next_b));
         // A sweep that converts its line itself gives the same bits, in a buffer that
         // swept a longer line and then a shorter one before.
         let mut converting = LineSweep::default();
@@ -727,21 +728,20 @@ mod tests {
             filler: &interior[7],
         };
         let longer: Vec<_> = states.iter().chain(&states).copied().collect();
-        converting.sweep(&num, &longer, filler, boundaries, ratio);
-        converting.sweep(&num, &states[..20], filler, boundaries, ratio);
-        converting.sweep(&num, &states, filler, boundaries, ratio);
-        assert_eq!(bits(&converting), bits(&widest));
+        let mut next_c = vec![states[1]; 2 * n];
+        converting.sweep(&num, (&longer, &mut next_c), filler, boundaries, ratio);
+        converting.sweep(
+            &num,
+            (&states[..20], &mut next_c[..20]),
+            filler,
+            boundaries,
+            ratio,
+        );
+        converting.sweep(&num, (&states, &mut next_c[..n]), filler, boundaries, ratio);
+        assert_eq!(bits(&next_c[..n]), bits(&next_w));
         assert_eq!(converting.interior(), &interior[..]);
         // The states did change: the comparison is not between two copies of the input.
-        assert!(
-            widest
-                .next
-                .iter()
-                .zip(&states)
-                .filter(|(a, b)| a != b)
-                .count()
-                > 50
-        );
+        assert!(next_w.iter().zip(&states).filter(|(a, b)| a != b).count() > 50);
         // The branches named above were taken.
         assert!(widest.reconstructed.iter().filter(|&&r| r).count() > 40);
         assert!(

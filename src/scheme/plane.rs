@@ -1328,15 +1328,12 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
                             true => &input[k * len..][..len],
                             false => &gathered[j * len..][..len],
                         };
-                        line.sweep(&num, s, interior, boundaries, dt / dx);
+                        line.sweep(&num, (s, o), interior, boundaries, dt / dx);
                         if let Some(r) = radii {
-                            let mut next = std::mem::take(&mut line.next);
                             let flux = |j| line.mean_face_flux(j);
                             let l = line.interior();
-                            axisymmetric::add_sources(&self.model, &mut next, l, flux, r, dt);
-                            line.next = next;
+                            axisymmetric::add_sources(&self.model, o, l, flux, r, dt);
                         }
-                        o.copy_from_slice(&line.next);
                         unconverted.extend(line.unconverted().map(|c| k * len + c));
                     }
                     unconverted

@@ -6,6 +6,7 @@
 #![allow(dead_code)]
 
 use crate::copper_air::{RHO_CU, cell};
+use rayon::prelude::*;
 use solidfluid::geometry::{Shape, coverage};
 use solidfluid::model::{GhostFluid, SolidFluid, Wall};
 use solidfluid::relax::{ImpactRelaxations, impact_relaxations};
@@ -108,17 +109,28 @@ impl Setup {
 }
 
 /// The solid's mean axial velocity: its momentum over its mass (m/s).
+///
+/// The Taylor bar calls this every step, while the simulation's threads wait for the
+/// next one: the rows are summed in parallel in those threads, each row's sums taking
+/// the radius once, and the rows' sums are added in order, so the result does not
+/// depend on the number of threads.
 pub fn solid_velocity(sim: &Sim) -> f64 {
     let nx = sim.grid().x.cells();
-    let (mut p, mut m) = (0.0, 0.0);
-    // Row by row, the radius taken once per row: the Taylor bar calls this every step.
-    for (j, row) in sim.states().chunks(nx).enumerate() {
-        let r = sim.grid().y.centre(j);
-        for s in row {
-            p += s[2] * s[0] / (s[0] + s[1]) * r;
-            m += s[0] * r;
-        }
-    }
+    let rows: Vec<(f64, f64)> = sim.install(|| {
+        sim.states()
+            .par_chunks(nx)
+            .enumerate()
+            .map(|(j, row)| {
+                let r = sim.grid().y.centre(j);
+                row.iter().fold((0.0, 0.0), |(p, m), s| {
+                    (p + s[2] * s[0] / (s[0] + s[1]) * r, m + s[0] * r)
+                })
+            })
+            .collect()
+    });
+    let (p, m) = rows
+        .iter()
+        .fold((0.0, 0.0), |(p, m), &(rp, rm)| (p + rp, m + rm));
     p / m
 }
 

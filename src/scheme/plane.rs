@@ -632,6 +632,17 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
         self.safety = safety;
     }
 
+    /// Runs `f` in the simulation's threads ([`PlaneSettings::threads`]; rayon's
+    /// global pool where that is `None`): the parallel loops of a caller's diagnostic
+    /// between steps then use those threads, which wait for the next step meanwhile, and
+    /// no others.
+    pub fn install<V: Send>(&self, f: impl FnOnce() -> V + Send) -> V {
+        match &self.pool {
+            Some(p) => p.install(f),
+            None => f(),
+        }
+    }
+
     /// The states of this rank's rows ([`PlaneSimulation::owned_rows`]: the whole grid
     /// unless distributed), row-major with `x` fastest.
     pub fn states(&self) -> &[M::State] {
@@ -882,10 +893,7 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
     where
         Self: Sync,
     {
-        match &self.pool {
-            Some(p) => p.install(|| f(self)),
-            None => f(self),
-        }
+        self.install(|| f(self))
     }
 
     fn advance_safely(&mut self, t_stop: T) -> Result<(T, bool)> {
@@ -1699,6 +1707,17 @@ mod tests {
     /// a simulation whose buffers have swept lines of both lengths (MUSCL, two threads,
     /// a grid longer than it is wide) and a clone of it, which starts with none, take the
     /// same next steps to the bit.
+    /// `install` runs its closure in the simulation's own threads: their number is the
+    /// configured one, not that of rayon's global pool (one per core).
+    #[test]
+    fn install_runs_in_the_simulations_threads() {
+        for threads in [1, 3] {
+            let sim = copper_in_air_on((6, 4), Reconstruction::FirstOrder, threads);
+            assert_eq!(sim.install(rayon::current_num_threads), threads);
+            assert!(sim.install(rayon::current_thread_index).is_some());
+        }
+    }
+
     #[test]
     fn recycled_line_buffers_change_no_result() {
         let muscl = Reconstruction::Muscl(crate::scheme::Limiter::Minmod);

@@ -223,12 +223,21 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> SolidFluid<T, E, S> {
     /// whether the shear energy's arithmetic had its exact path.
     #[inline(always)]
     fn local_test_and_state(&self, w: &SVector<T, 12>) -> (SolidFluidLocal<T>, bool, bool) {
+        let (ee, dev, admissible, exact) = self.local_test_and_shear(w);
+        (self.assemble(w, ee, &dev), admissible, exact)
+    }
+
+    /// The solid's specific shear energy and deviator at `w` in their form without
+    /// branches, the test of `check_local`, and whether the shear energy's arithmetic had
+    /// its exact path.
+    #[inline(always)]
+    fn local_test_and_shear(&self, w: &SVector<T, 12>) -> (T, PlaneDeviator<T>, bool, bool) {
         let admissible = self.local_test(w);
         let (ee, dev, exact) = self
             .solid
             .shear()
             .plane_energy_and_stress_branchless(w[1], &Self::finger(w));
-        (self.assemble(w, ee, &dev), admissible, exact)
+        (ee, dev, admissible, exact)
     }
 
     /// The primitive variables of a stored state with the solid's deviator and the
@@ -515,6 +524,14 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> SolidFluid<T, E, S> {
     }
 }
 
+/// The mixture normal stress `sigma_11 = alpha_s (S_11 - p_s) - alpha_g p_g` (Pa) at
+/// primitive variables `w` with the solid's `S_11`.
+#[inline(always)]
+pub(super) fn mixture_sigma11<T: Real>(w: &SVector<T, 12>, s11: T) -> T {
+    let a_s = w[0];
+    a_s * (s11 - w[5]) - (T::one() - a_s) * w[6]
+}
+
 /// Whether a face between solid fractions `a_l` and `a_r` transmits shear, for the
 /// `transmission` of [`SolidFluid::shear_transmission`] (without a branch).
 #[inline(always)]
@@ -592,8 +609,7 @@ impl<T: Real> SolidFluidLocal<T> {
     /// Mixture normal stress `sigma_11 = alpha_s (S_11 - p_s) - alpha_g p_g` (Pa).
     #[inline]
     fn sigma11(&self) -> T {
-        let a_s = self.prim[0];
-        a_s * (self.s11 - self.prim[5]) - (T::one() - a_s) * self.prim[6]
+        mixture_sigma11(&self.prim, self.s11)
     }
 
     /// Mixture shear stress `sigma_12 = alpha_s S_12` (Pa).

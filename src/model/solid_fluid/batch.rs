@@ -11,7 +11,10 @@
 //! or NaN): such a cell is flagged as inexact, and converted again by the scalar code,
 //! as is every cell that fails the test.
 
-use super::{SolidFluid, SolidFluidLocal, prim_of_state, state_of_prim, transmits_shear_between};
+use super::{
+    SolidFluid, SolidFluidLocal, mixture_sigma11, prim_of_state, state_of_prim,
+    transmits_shear_between,
+};
 use crate::Real;
 use crate::blocks::in_blocks;
 use crate::eos::HydroEos;
@@ -266,24 +269,12 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> SolidFluid<T, E, S> {
             #[inline(always)]
             |w| {
                 let w = SVector::from(w);
-                let admissible = self.local_test(&w);
-                let (ee, dev, exact) = self
-                    .solid
-                    .shear()
-                    .plane_energy_and_stress_branchless(w[1], &Self::finger(&w));
+                let (ee, dev, admissible, exact) = self.local_test_and_shear(&w);
                 let (st, _, _) = self.assembled_state(&w, ee);
-                let a_s = w[0];
-                let sigma11 = a_s * (dev.s11 - w[5]) - (T::one() - a_s) * w[6];
+                let sigma11 = mixture_sigma11(&w, dev.s11);
+                let sigma12 = w[0] * dev.s12;
                 let computed = [
-                    st[0],
-                    st[1],
-                    st[2],
-                    st[3],
-                    st[4],
-                    st[11],
-                    st[12],
-                    sigma11,
-                    a_s * dev.s12,
+                    st[0], st[1], st[2], st[3], st[4], st[11], st[12], sigma11, sigma12,
                 ];
                 (computed, admissible & exact)
             },

@@ -218,15 +218,6 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> SolidFluid<T, E, S> {
         ((w, dev, energies), unpressured & pressured, exact)
     }
 
-    /// The arithmetic of [`Model::local`] without branches, for the batched
-    /// conversions: the local state, whether `w` passes the test of `check_local`, and
-    /// whether the shear energy's arithmetic had its exact path.
-    #[inline(always)]
-    fn local_test_and_state(&self, w: &SVector<T, 12>) -> (SolidFluidLocal<T>, bool, bool) {
-        let (ee, dev, admissible, exact) = self.local_test_and_shear(w);
-        (self.assemble(w, ee, &dev), admissible, exact)
-    }
-
     /// The solid's specific shear energy and deviator at `w` in their form without
     /// branches, the test of `check_local`, and whether the shear energy's arithmetic had
     /// its exact path.
@@ -675,18 +666,8 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> Model<T> for SolidFluid<T, E, S
             .map(|p| self.local_of_prim_with_shear(s, &p))
     }
 
-    #[inline(always)]
-    fn local_at(
-        &self,
-        prims: &[Self::Prim],
-        at: &[usize],
-        out: &mut [Self::Local],
-        ok: &mut [bool],
-    ) {
-        self.local_batch(prims, at, out, ok);
-    }
-
-    /// The stored state and stresses of [`Model::local_at`], without its sound speed.
+    /// The stored state and stresses of [`Model::local`], batched, without its sound
+    /// speed.
     #[inline(always)]
     fn flux_states_at(
         &self,

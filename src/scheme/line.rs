@@ -275,7 +275,7 @@ impl<T: Real, M: Model<T>> LineSweep<T, M> {
     /// the others keep their first-order state); `half_step` is `dt / (2 dx)`.
     ///
     /// The step of spec §7.3, in stages over the line so that each conversion runs for
-    /// all the cells that need it at once ([`Model::local_at`] and its siblings, which a
+    /// all the cells that need it at once ([`Model::local_of_state_at`] and its siblings, which a
     /// model may compute several cells at a time):
     /// 1. the limited slopes `δW`; a cell with all slopes zero keeps its first-order
     ///    values (its face states are the centre's and the predictor's correction is

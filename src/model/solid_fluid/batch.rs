@@ -1,4 +1,4 @@
-//! The batched conversions of [`SolidFluid`] (`Model::local_at` and its siblings): the
+//! The batched conversions of [`SolidFluid`] (`Model::local_of_state_at` and its siblings): the
 //! cells of a batch in blocks of columns ([`crate::blocks`]), each converted by the
 //! arithmetic of the scalar conversions of the parent module, operation for operation,
 //! without their branches: every check is evaluated and combined into one flag per
@@ -64,7 +64,7 @@ fn convert_in_blocks<T: Real, I, O, const CI: usize, const CO: usize>(
 }
 
 /// The scalars of a local state: the specific total energy, the sound speed, `e_s, e_g`
-/// and `S_11, S_12, S_33` (the last seven result columns of both local-state kernels).
+/// and `S_11, S_12, S_33` (the last seven result columns of the local-state kernel).
 #[inline(always)]
 fn scalars_of<T: Real>(l: &SolidFluidLocal<T>) -> [T; 7] {
     let [es, eg] = l.phase_energy;
@@ -212,45 +212,8 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> SolidFluid<T, E, S> {
         (y, exact & !(sl >= T::zero()) & !(sr <= T::zero()))
     }
 
-    /// `Model::local_at`.
-    #[inline(always)]
-    pub(super) fn local_batch(
-        &self,
-        prims: &[SVector<T, 12>],
-        at: &[usize],
-        out: &mut [SolidFluidLocal<T>],
-        ok: &mut [bool],
-    ) {
-        convert_in_blocks(
-            prims,
-            at,
-            (out, ok),
-            #[inline(always)]
-            |w| w.data.0[0],
-            #[inline(always)]
-            |w| {
-                let (l, good, exact) = self.local_test_and_state(&SVector::from(w));
-                let st = &l.state;
-                let [e, c, es, eg, s11, s12, s33] = scalars_of(&l);
-                let computed = [
-                    st[0], st[1], st[2], st[3], st[4], st[11], st[12], e, c, es, eg, s11, s12, s33,
-                ];
-                (computed, good & exact)
-            },
-            #[inline(always)]
-            |w, r, o| {
-                let c = |k: usize| r[k];
-                o.prim = *w;
-                o.state = state_of_prim(w, [c(0), c(1), c(2), c(3), c(4), c(5), c(6)]);
-                set_scalars(o, [c(7), c(8), c(9), c(10), c(11), c(12), c(13)]);
-            },
-            #[inline(always)]
-            |w, o| write_ok(self.local(w), o),
-        );
-    }
-
-    /// `Model::flux_states_at`: the arithmetic of `local_batch` without the sound speed
-    /// and the rest of the local state; the stresses are those of
+    /// `Model::flux_states_at`: the arithmetic of `Model::local` without its branches,
+    /// the sound speed and the rest of the local state; the stresses are those of
     /// `SolidFluidLocal::sigma11` and `sigma12`.
     #[inline(always)]
     pub(super) fn flux_state_batch(
@@ -487,29 +450,27 @@ pub(crate) mod tests {
         let placeholder = model.local_of_state(&states[0]).unwrap();
         let run = |avx2: bool| {
             let mut locals = vec![placeholder; n];
-            let mut from_prims = vec![placeholder; n];
             let mut coeffs = vec![model.nonconservative(&placeholder); n];
             let mut speeds = vec![(-1.0, -1.0); n];
             let mut flux_states = vec![FluxState::of(&model, &placeholder); n];
-            let mut oks = [(); 5].map(|()| vec![false; n]);
+            let mut oks = [(); 4].map(|()| vec![false; n]);
             let mut go = || {
-                let [a, b, c, d, e] = &mut oks;
+                let [a, b, c, d] = &mut oks;
                 model.local_of_state_at(&states, &at, &mut locals, a);
-                model.local_at(&prims, &at, &mut from_prims, b);
+                model.flux_states_at(&prims, &at, &mut flux_states, b);
                 model.nonconservative_of_state_at(&states, &at, &mut coeffs, c);
                 model.signal_speeds_of_state_at(&states, &at, &mut speeds, d);
-                model.flux_states_at(&prims, &at, &mut flux_states, e);
             };
             if avx2 {
                 crate::scheme::isa::widest(&mut go);
             } else {
                 go();
             }
-            (locals, from_prims, coeffs, speeds, flux_states, oks)
+            (locals, flux_states, coeffs, speeds, oks)
         };
         let bits = |l: &SolidFluidLocal<f64>| format!("{:?}", l.state.map(f64::to_bits));
         for avx2 in [true, false] {
-            let (locals, from_prims, coeffs, speeds, flux_states, oks) = run(avx2);
+            let (locals, flux_states, coeffs, speeds, oks) = run(avx2);
             let (mut good, mut bad) = (0, 0);
             for &i in &at {
                 let scalar = model.local_of_state(&states[i]);
@@ -521,10 +482,18 @@ pub(crate) mod tests {
                 } else {
                     bad += 1;
                 }
+                // The state and stresses of the scalar local state, to the bit.
                 let scalar = model.local(&prims[i]);
                 assert_eq!(oks[1][i], scalar.is_ok(), "cell {i}");
                 if let Ok(l) = scalar {
-                    assert_eq!(format!("{l:?}"), format!("{:?}", from_prims[i]), "cell {i}");
+                    let expected = FluxState::of(&model, &l);
+                    let f = &flux_states[i];
+                    let bits = |f: &FluxState<f64, SVector<f64, 13>>| {
+                        let mut b: Vec<u64> = f.state.iter().map(|x| x.to_bits()).collect();
+                        b.extend([f.u, f.v, f.sigma11, f.sigma12].map(f64::to_bits));
+                        b
+                    };
+                    assert_eq!(bits(f), bits(&expected), "cell {i}");
                 }
                 let scalar = model.nonconservative_of_state(&states[i]);
                 assert_eq!(oks[2][i], scalar.is_ok(), "cell {i}");
@@ -539,19 +508,6 @@ pub(crate) mod tests {
                     let expected = (m.u.abs() + m.sound_speed, m.v.abs() + m.sound_speed);
                     let bits = |(a, b): (f64, f64)| (a.to_bits(), b.to_bits());
                     assert_eq!(bits(speeds[i]), bits(expected), "cell {i}");
-                }
-                // The state and stresses of the scalar local state, to the bit.
-                let scalar = model.local(&prims[i]);
-                assert_eq!(oks[4][i], scalar.is_ok(), "cell {i}");
-                if let Ok(l) = scalar {
-                    let expected = FluxState::of(&model, &l);
-                    let f = &flux_states[i];
-                    let bits = |f: &FluxState<f64, SVector<f64, 13>>| {
-                        let mut b: Vec<u64> = f.state.iter().map(|x| x.to_bits()).collect();
-                        b.extend([f.u, f.v, f.sigma11, f.sigma12].map(f64::to_bits));
-                        b
-                    };
-                    assert_eq!(bits(f), bits(&expected), "cell {i}");
                 }
             }
             // Both outcomes were exercised, the inexact path too, and the cells outside
@@ -571,7 +527,6 @@ pub(crate) mod tests {
             );
             let untouched = |i: usize| {
                 locals[i] == placeholder
-                    && from_prims[i] == placeholder
                     && coeffs[i] == model.nonconservative(&placeholder)
                     && speeds[i] == (-1.0, -1.0)
                     && flux_states[i] == FluxState::of(&model, &placeholder)

@@ -21,13 +21,12 @@
 
 use std::path::PathBuf;
 use std::sync::Arc;
-use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
 
 use mpi::environment::Threading;
 use solidfluid::model::{GhostFluid, Model, SolidFluid, Vector};
 use solidfluid::output::{Field, ImageGrid, write_pvti, write_vti_piece};
-use solidfluid::parallel::{Communicator, Decomposition, Mpi, Neighbour};
+use solidfluid::parallel::{Communicator, Decomposition, Mpi};
 use solidfluid::relax::impact_relaxations;
 use solidfluid::riemann::Hllc;
 use solidfluid::scheme::{PlaneSimulation, TimeStepping};
@@ -37,9 +36,12 @@ use solidfluid::{Error, Result};
 mod args;
 #[path = "common/copper_air.rs"]
 mod copper_air;
+#[path = "common/counted.rs"]
+mod counted;
 #[path = "common/plate.rs"]
 mod plate;
 use args::{Flags, unknown};
+use counted::{Counted, max_over_ranks};
 
 type State = <SolidFluid as Model<f64>>::State;
 
@@ -91,70 +93,6 @@ fn options() -> Result<Options> {
         }
     }
     Ok(o)
-}
-
-/// [`Mpi`], counting the bytes this rank sends and the time it spends in each call.
-#[derive(Debug)]
-struct Counted {
-    inner: Mpi,
-    bytes: AtomicU64,
-    nanos: AtomicU64,
-}
-
-impl Counted {
-    fn count<V>(&self, bytes: usize, call: impl FnOnce() -> V) -> V {
-        let start = Instant::now();
-        let v = call();
-        let nanos = start.elapsed().as_nanos() as u64;
-        self.bytes.fetch_add(bytes as u64, Ordering::Relaxed);
-        self.nanos.fetch_add(nanos, Ordering::Relaxed);
-        v
-    }
-
-    /// Bytes sent and seconds spent so far.
-    fn totals(&self) -> (u64, f64) {
-        let nanos = self.nanos.load(Ordering::Relaxed);
-        (self.bytes.load(Ordering::Relaxed), nanos as f64 * 1e-9)
-    }
-}
-
-impl Communicator for Counted {
-    fn rank(&self) -> usize {
-        self.inner.rank()
-    }
-
-    fn size(&self) -> usize {
-        self.inner.size()
-    }
-
-    fn exchange(&self, below: Option<Neighbour<'_>>, above: Option<Neighbour<'_>>) {
-        let sent = [&below, &above]
-            .iter()
-            .filter_map(|n| n.as_ref().map(|n| 8 * n.send.len()))
-            .sum();
-        self.count(sent, || self.inner.exchange(below, above));
-    }
-
-    fn all_gather(&self, bytes: &[u8]) -> Vec<Vec<u8>> {
-        self.count(bytes.len(), || self.inner.all_gather(bytes))
-    }
-
-    fn gather(&self, values: &[f64]) -> Option<Vec<f64>> {
-        self.count(8 * values.len(), || self.inner.gather(values))
-    }
-
-    fn scatter(&self, values: Option<&[f64]>, counts: &[usize]) -> Vec<f64> {
-        let sent = values.map_or(0, |v| 8 * v.len());
-        self.count(sent, || self.inner.scatter(values, counts))
-    }
-}
-
-/// The largest of every rank's `value`.
-fn max_over_ranks(comm: &dyn Communicator, value: f64) -> f64 {
-    comm.all_gather(&value.to_le_bytes())
-        .iter()
-        .filter_map(|b| b.as_slice().try_into().ok().map(f64::from_le_bytes))
-        .fold(0.0, f64::max)
 }
 
 fn run(comm: Arc<Counted>) -> Result<()> {
@@ -281,13 +219,7 @@ fn main() {
         eprintln!("error: MPI could not be initialised");
         std::process::exit(1);
     };
-    let result = Mpi::new(universe.world()).and_then(|inner| {
-        run(Arc::new(Counted {
-            inner,
-            bytes: AtomicU64::new(0),
-            nanos: AtomicU64::new(0),
-        }))
-    });
+    let result = Mpi::new(universe.world()).and_then(|inner| run(Arc::new(Counted::new(inner))));
     if let Err(e) = result {
         eprintln!("error: {e}");
         drop(universe);

@@ -544,7 +544,7 @@ fn run_taylor(k: &Knobs) -> Res<Outcome> {
         ..taylor::Setup::paper(k.cells)
     };
     let mut sim = setup.simulation()?;
-    let m0 = taylor::initial_column_mass(&sim);
+    let m0 = taylor::initial_column_mass(sim.grid(), sim.states());
     let start = Instant::now();
     loop {
         if taylor::solid_velocity(&sim).abs() < taylor::REST {
@@ -556,7 +556,12 @@ fn run_taylor(k: &Knobs) -> Res<Outcome> {
         sim.advance(TAYLOR_END)?;
     }
     let wall = start.elapsed().as_secs_f64();
-    let m = taylor::Measures::new(&sim, &taylor::mixture_density(&sim)?, m0);
+    let m = taylor::Measures::new(
+        sim.grid(),
+        sim.states(),
+        &taylor::mixture_density(&sim)?,
+        m0,
+    );
     Ok(Outcome {
         snapshots: Vec::new(),
         wall,

@@ -83,11 +83,9 @@ mod taylor;
 use args::{Flags, unknown};
 use fields::write_fields;
 use taylor::{
-    DEFORMED, INTERFACE, LENGTH, Measures, RADIUS, REST, ROD_R, Setup, Sim, initial_column_mass,
-    mixture_density, solid_rms_speed, solid_velocity,
+    DEFORMED, INTERFACE, LENGTH, Measures, OUTPUT_TIMES, RADIUS, REST, ROD_R, Setup, Sim,
+    initial_column_mass, mixture_density, solid_rms_speed, solid_velocity,
 };
-
-const TIMES: [f64; 5] = [2.5e-6, 20e-6, 40e-6, 80e-6, 100e-6];
 
 struct Options {
     setup: Setup,
@@ -199,7 +197,7 @@ fn write_output(sim: &Sim, m0: f64, out: &Path, k: usize, series: &mut PvdSeries
             size,
         },
     )?;
-    let m = Measures::new(sim, &rho, m0);
+    let m = Measures::new(sim.grid(), sim.states(), &rho, m0);
     // The rod and 1 mm beyond its end; the compression clipped to -10..25 % (the wall's
     // end reaches 250 %) so that the threshold's neighbourhood shows.
     let shown = (0..nx).take_while(|&i| g.x.centre(i) < m.l1 + 1e-3).count();
@@ -285,11 +283,15 @@ fn main() -> Result<()> {
         o.setup.residual,
         o.end * 1e6
     );
-    let m0 = initial_column_mass(&sim);
+    let m0 = initial_column_mass(sim.grid(), sim.states());
     let mut series = PvdSeries::new(o.out.join("fields.pvd"));
     let start = Instant::now();
     let mut bar = Progress::new(true, o.end);
-    let mut outputs = TIMES.iter().copied().filter(|&t| t < o.end).peekable();
+    let mut outputs = OUTPUT_TIMES
+        .iter()
+        .copied()
+        .filter(|&t| t < o.end)
+        .peekable();
     let mut k = 0;
     // At rest: the time, the solid's mean velocity, the wall time to it, and the measures.
     let mut rest: Option<(f64, f64, f64, Measures)> = None;
@@ -298,7 +300,7 @@ fn main() -> Result<()> {
             write_output(&sim, m0, &o.out, k, &mut series)?;
             k += 1;
             let wall_s = start.elapsed().as_secs_f64();
-            let m = Measures::new(&sim, &mixture_density(&sim)?, m0);
+            let m = Measures::new(sim.grid(), sim.states(), &mixture_density(&sim)?, m0);
             println!("at rest, the first radial rows at x = L1/2:");
             print_axis_rows(&sim, m.l1)?;
             rest = Some((sim.time(), solid_velocity(&sim), wall_s, m));
@@ -329,7 +331,7 @@ fn main() -> Result<()> {
         );
         return Err(e);
     }
-    let end = Measures::new(&sim, &mixture_density(&sim)?, m0);
+    let end = Measures::new(sim.grid(), sim.states(), &mixture_density(&sim)?, m0);
     report("at the end", sim.time(), solid_velocity(&sim), &end, dr);
     let (t_rest, wall_rest, m) = match rest {
         Some((t, u, w, m)) => {

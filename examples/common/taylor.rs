@@ -8,7 +8,7 @@
 use crate::copper_air::{RHO_CU, cell};
 use rayon::prelude::*;
 use solidfluid::geometry::{Shape, coverage};
-use solidfluid::model::{GhostFluid, SolidFluid, Wall};
+use solidfluid::model::{GhostFluid, Model, SolidFluid, Wall};
 use solidfluid::relax::{ImpactRelaxations, impact_relaxations};
 use solidfluid::riemann::Hllc;
 use solidfluid::scheme::{
@@ -35,10 +35,16 @@ pub const INTERFACE: f64 = 2000.0;
 /// `X`: 2 %, about five times the largest elastic axial strain, `sigma_Y / E = 0.42 %`.
 pub const DEFORMED: f64 = 0.02;
 
+/// The times of `taylor_bar`'s outputs (s): its steps end there, so a run that is to
+/// give its results stops its steps there too.
+pub const OUTPUT_TIMES: [f64; 5] = [2.5e-6, 20e-6, 40e-6, 80e-6, 100e-6];
+
 /// The relaxations of the paper's impact scenes.
 pub type Relax = ImpactRelaxations<f64>;
 /// The simulation of the scene.
 pub type Sim = PlaneSimulation<f64, SolidFluid, Hllc, Relax>;
+/// The stored state of a cell.
+pub type State = <SolidFluid as Model<f64>>::State;
 
 /// The settings a run of the scene may change.
 #[derive(Debug, Clone, Copy)]
@@ -82,6 +88,20 @@ impl Setup {
     /// the axis a slip wall, the far sides transmissive. Cells cut by the rod's surface
     /// take the area fraction it covers (4 × 4 sub-samples).
     pub fn simulation(&self) -> Result<Sim> {
+        let s = self.scene()?;
+        PlaneSimulation::new(
+            s.model,
+            Hllc,
+            impact_relaxations(),
+            s.grid,
+            s.settings,
+            s.states,
+        )
+    }
+
+    /// The parts of [`Setup::simulation`]: a distributed run gives each rank its rows of
+    /// the states.
+    pub fn scene(&self) -> Result<Scene> {
         let cu: Solid = presets::copper(presets::COPPER_YIELD_TAYLOR_BAR)?;
         let air: Fluid = presets::air();
         let model = SolidFluid::new(cu, air).with_sliding(0.5, self.ghost_fluid)?;
@@ -104,30 +124,61 @@ impl Setup {
             threads: self.threads,
             geometry: Geometry::Axisymmetric,
         };
-        PlaneSimulation::new(model, Hllc, impact_relaxations(), grid, settings, states)
+        Ok(Scene {
+            model,
+            grid,
+            settings,
+            states,
+        })
     }
+}
+
+/// The scene of a [`Setup`] before it becomes a simulation.
+pub struct Scene {
+    /// Copper and air, with sliding.
+    pub model: SolidFluid,
+    /// The axial × radial grid.
+    pub grid: Grid2<f64>,
+    /// The numerics, boundaries and geometry.
+    pub settings: PlaneSettings<f64>,
+    /// Every cell's state at `t = 0`, row-major.
+    pub states: Vec<State>,
 }
 
 /// The solid's mean axial velocity: its momentum over its mass (m/s).
 ///
 /// The Taylor bar calls this every step, while the simulation's threads wait for the
-/// next one: the rows are summed in parallel in those threads, each row's sums taking
-/// the radius once, and the rows' sums are added in order, so the result does not
-/// depend on the number of threads.
+/// next one: the rows are summed in parallel in those threads ([`row_sums`]), and the
+/// rows' sums are added in order ([`mean_velocity`]), so the result does not depend on
+/// the number of threads.
 pub fn solid_velocity(sim: &Sim) -> f64 {
+    mean_velocity(&row_sums(sim))
+}
+
+/// For each of `sim`'s rows ([`PlaneSimulation::owned_rows`]), in order: the solid's
+/// axial momentum `sum alpha_s rho_s u r` and its mass `sum alpha_s rho_s r` over the
+/// row (per unit `2 pi dr dx`), each row taking its radius `r` once, summed in
+/// parallel in the simulation's threads.
+pub fn row_sums(sim: &Sim) -> Vec<(f64, f64)> {
     let nx = sim.grid().x.cells();
-    let rows: Vec<(f64, f64)> = sim.install(|| {
+    let first = sim.owned_rows().start;
+    sim.install(|| {
         sim.states()
             .par_chunks(nx)
             .enumerate()
             .map(|(j, row)| {
-                let r = sim.grid().y.centre(j);
+                let r = sim.grid().y.centre(first + j);
                 row.iter().fold((0.0, 0.0), |(p, m), s| {
                     (p + s[2] * s[0] / (s[0] + s[1]) * r, m + s[0] * r)
                 })
             })
             .collect()
-    });
+    })
+}
+
+/// The mean velocity of the rows' sums of [`row_sums`] (all the rows of the grid, in
+/// order): their momenta over their masses, each added in order.
+pub fn mean_velocity(rows: &[(f64, f64)]) -> f64 {
     let (p, m) = rows
         .iter()
         .fold((0.0, 0.0), |(p, m), &(rp, rm)| (p + rp, m + rm));
@@ -150,23 +201,22 @@ pub fn solid_rms_speed(sim: &Sim) -> f64 {
 
 /// The solid mass per unit length of each axial column, `sum_j alpha_s rho_s 2 pi r_j dr`
 /// (kg/m).
-pub fn column_masses(sim: &Sim) -> Vec<f64> {
-    let g = sim.grid();
+pub fn column_masses(g: &Grid2<f64>, states: &[State]) -> Vec<f64> {
     let (nx, ny) = g.cells();
     let w = 2.0 * std::f64::consts::PI * g.y.dx();
     (0..nx)
         .map(|i| {
             (0..ny)
-                .map(|j| sim.states()[g.index(i, j)][0] * g.y.centre(j) * w)
+                .map(|j| states[g.index(i, j)][0] * g.y.centre(j) * w)
                 .sum()
         })
         .collect()
 }
 
 /// The solid mass per unit length of the undisturbed rod: that of the column at
-/// `x = 16 mm` at the start (kg/m).
-pub fn initial_column_mass(sim: &Sim) -> f64 {
-    column_masses(sim)[sim.grid().x.cells() * 16 / 35]
+/// `x = 16 mm` in the states at the start (kg/m).
+pub fn initial_column_mass(g: &Grid2<f64>, states: &[State]) -> f64 {
+    column_masses(g, states)[g.x.cells() * 16 / 35]
 }
 
 /// Where `values` (at the positions `centre(i)`) fall through `level` for the last time
@@ -205,10 +255,10 @@ pub struct Measures {
 }
 
 impl Measures {
-    /// Measures `sim`, with its mixture densities `rho` (row-major), whose columns held
-    /// the solid mass per unit length `m0` at the start.
-    pub fn new(sim: &Sim, rho: &[f64], m0: f64) -> Self {
-        let g = sim.grid();
+    /// Measures the `states` of the whole grid `g` (row-major), with their mixture
+    /// densities `rho`, whose columns held the solid mass per unit length `m0` at the
+    /// start.
+    pub fn new(g: &Grid2<f64>, states: &[State], rho: &[f64], m0: f64) -> Self {
         let (nx, ny) = g.cells();
         let l1 = last_crossing(&rho[..nx], INTERFACE, |i| g.x.centre(i)).unwrap_or(0.0);
         let radius: Vec<f64> = (0..nx)
@@ -217,7 +267,10 @@ impl Measures {
                 last_crossing(&column, INTERFACE, |j| g.y.centre(j)).unwrap_or(0.0)
             })
             .collect();
-        let compression: Vec<f64> = column_masses(sim).iter().map(|m| m / m0 - 1.0).collect();
+        let compression: Vec<f64> = column_masses(g, states)
+            .iter()
+            .map(|m| m / m0 - 1.0)
+            .collect();
         // Walking from the free end toward the wall, the first column that is deformed.
         let undeformed = |deformed: &dyn Fn(usize) -> bool| {
             let x_b = (0..nx)

@@ -1,0 +1,81 @@
+//! [`Mpi`] counting what a rank sends and the time it waits, shared by the MPI examples.
+#![allow(dead_code)]
+
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::time::Instant;
+
+use solidfluid::parallel::{Communicator, Mpi, Neighbour};
+
+/// [`Mpi`], counting the bytes this rank sends and the time it spends in each call.
+#[derive(Debug)]
+pub struct Counted {
+    inner: Mpi,
+    bytes: AtomicU64,
+    nanos: AtomicU64,
+}
+
+impl Counted {
+    /// `inner`, with nothing counted yet.
+    pub fn new(inner: Mpi) -> Self {
+        Counted {
+            inner,
+            bytes: AtomicU64::new(0),
+            nanos: AtomicU64::new(0),
+        }
+    }
+
+    /// `call()`, counting `bytes` sent and the time it took.
+    fn count<V>(&self, bytes: usize, call: impl FnOnce() -> V) -> V {
+        let start = Instant::now();
+        let v = call();
+        let nanos = start.elapsed().as_nanos() as u64;
+        self.bytes.fetch_add(bytes as u64, Ordering::Relaxed);
+        self.nanos.fetch_add(nanos, Ordering::Relaxed);
+        v
+    }
+
+    /// Bytes sent and seconds spent so far.
+    pub fn totals(&self) -> (u64, f64) {
+        let nanos = self.nanos.load(Ordering::Relaxed);
+        (self.bytes.load(Ordering::Relaxed), nanos as f64 * 1e-9)
+    }
+}
+
+impl Communicator for Counted {
+    fn rank(&self) -> usize {
+        self.inner.rank()
+    }
+
+    fn size(&self) -> usize {
+        self.inner.size()
+    }
+
+    fn exchange(&self, below: Option<Neighbour<'_>>, above: Option<Neighbour<'_>>) {
+        let sent = [&below, &above]
+            .iter()
+            .filter_map(|n| n.as_ref().map(|n| 8 * n.send.len()))
+            .sum();
+        self.count(sent, || self.inner.exchange(below, above));
+    }
+
+    fn all_gather(&self, bytes: &[u8]) -> Vec<Vec<u8>> {
+        self.count(bytes.len(), || self.inner.all_gather(bytes))
+    }
+
+    fn gather(&self, values: &[f64]) -> Option<Vec<f64>> {
+        self.count(8 * values.len(), || self.inner.gather(values))
+    }
+
+    fn scatter(&self, values: Option<&[f64]>, counts: &[usize]) -> Vec<f64> {
+        let sent = values.map_or(0, |v| 8 * v.len());
+        self.count(sent, || self.inner.scatter(values, counts))
+    }
+}
+
+/// The largest of every rank's `value`.
+pub fn max_over_ranks(comm: &dyn Communicator, value: f64) -> f64 {
+    comm.all_gather(&value.to_le_bytes())
+        .iter()
+        .filter_map(|b| b.as_slice().try_into().ok().map(f64::from_le_bytes))
+        .fold(0.0, f64::max)
+}

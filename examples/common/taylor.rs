@@ -165,6 +165,9 @@ pub fn row_sums(sim: &Sim) -> Vec<(f64, f64)> {
     sim.install(|| {
         sim.states()
             .par_chunks(nx)
+            // One task per row, as the simulation's own loops over lines: the threads
+            // then finish together.
+            .with_max_len(1)
             .enumerate()
             .map(|(j, row)| {
                 let r = sim.grid().y.centre(first + j);

@@ -396,6 +396,8 @@ pub struct PlaneSimulation<T: Real, M: Model<T>, R, X> {
     buffers: Buffers<M::State>,
     /// The line buffers of the sweeps' tasks, recycled from sweep to sweep.
     sweeps: Recycled<TaskBuffers<T, M>>,
+    /// The line buffers of the validations' tasks, likewise.
+    scratch: Recycled<LineScratch<T>>,
 }
 
 impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
@@ -539,6 +541,7 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
             recoveries: 0,
             buffers: Buffers::default(),
             sweeps: Recycled::default(),
+            scratch: Recycled::default(),
         };
         sim.exchange_halos(&mut stored, Axis::X);
         sim.states = stored;
@@ -1136,12 +1139,18 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
         let num = self.numerics();
         let lines: Vec<_> = states
             .par_chunks_mut(len)
+            // One task per line ([`PlaneSimulation::sweep_lines`]).
+            .with_max_len(1)
             .enumerate()
-            .map_init(LineScratch::default, |scratch, (k, line)| {
-                relax(&num, line, dt, &mut scratch.1)
-                    .map(|()| self.validate_line(line, k * len, scratch))
-                    .map_err(|(c, e)| Box::new((k, c, e)))
-            })
+            .map_init(
+                || self.scratch.take(),
+                |taken, (k, line)| {
+                    let scratch = taken.get();
+                    relax(&num, line, dt, &mut scratch.1)
+                        .map(|()| self.validate_line(line, k * len, scratch))
+                        .map_err(|(c, e)| Box::new((k, c, e)))
+                },
+            )
             .collect();
         let failure = lines
             .iter()
@@ -1279,6 +1288,8 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
         let (lines, len) = self.lines(from);
         out.resize(states.len(), M::State::zeros());
         out.par_chunks_mut((lines * TRANSPOSE_TILE).max(1))
+            // One task per tile ([`PlaneSimulation::sweep_lines`]).
+            .with_max_len(1)
             .enumerate()
             .for_each(|(tile, new_lines)| {
                 transpose_tile(&self.model, states, len, tile * TRANSPOSE_TILE, new_lines)
@@ -1293,6 +1304,14 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
     /// whole grid first wrote every cell to memory and read it back,
     /// `docs/performance.md`, change 33). Returns the cells of the frame `axis` that do
     /// not convert to local states, in order (their lines' results are meaningless).
+    ///
+    /// Each line (or tile) is a task of its own (`with_max_len(1)`), as in every
+    /// parallel loop over lines of the step: rayon's adaptive splitting made pieces of
+    /// up to a sixteenth of the loop, and the lines differ in cost (those through the
+    /// solid carry more work), so at the end of each loop one thread waited for the
+    /// other's last piece. With one task per line, two threads take 5–20 % less wall
+    /// time on the Taylor bar and the copper impact, for about 850 instructions per
+    /// task (`docs/performance.md`, change 40).
     fn sweep_lines(
         &self,
         axis: Axis,
@@ -1319,6 +1338,7 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
         };
         let unconverted = out
             .par_chunks_mut(tile * len)
+            .with_max_len(1)
             .enumerate()
             .map_init(
                 || self.sweeps.take(),
@@ -1402,10 +1422,13 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
     fn validate_lines(&self, states: &[M::State], chunk: usize) -> (Vec<usize>, (T, T)) {
         let lines: Vec<_> = states
             .par_chunks(chunk)
+            // One task per line ([`PlaneSimulation::sweep_lines`]).
+            .with_max_len(1)
             .enumerate()
-            .map_init(LineScratch::default, |scratch, (k, line)| {
-                self.validate_line(line, k * chunk, scratch)
-            })
+            .map_init(
+                || self.scratch.take(),
+                |taken, (k, line)| self.validate_line(line, k * chunk, taken.get()),
+            )
             .collect();
         merge(lines)
     }

@@ -23,25 +23,24 @@ use std::path::PathBuf;
 use std::sync::Arc;
 use std::time::Instant;
 
-use mpi::environment::Threading;
 use solidfluid::model::{GhostFluid, Model, SolidFluid, Vector};
 use solidfluid::output::{Field, ImageGrid, write_pvti, write_vti_piece};
-use solidfluid::parallel::{Communicator, Decomposition, Mpi};
+use solidfluid::parallel::{Communicator, Decomposition};
 use solidfluid::relax::impact_relaxations;
 use solidfluid::riemann::Hllc;
 use solidfluid::scheme::{PlaneSimulation, TimeStepping};
-use solidfluid::{Error, Result};
+use solidfluid::Result;
 
 #[path = "common/args.rs"]
 mod args;
 #[path = "common/copper_air.rs"]
 mod copper_air;
-#[path = "common/counted.rs"]
-mod counted;
 #[path = "common/plate.rs"]
 mod plate;
+#[path = "common/ranks.rs"]
+mod ranks;
 use args::{Flags, unknown};
-use counted::{Counted, max_over_ranks};
+use ranks::{Counted, max_over_ranks, run_on_ranks};
 
 type State = <SolidFluid as Model<f64>>::State;
 
@@ -72,16 +71,7 @@ fn options() -> Result<Options> {
             "--steps" => o.steps = Some(flags.cells(&flag, 1)?),
             "--end" => o.end = flags.time(&flag)?,
             "--threads" => o.threads = flags.cells(&flag, 1)?,
-            "--rows" => {
-                let v = flags.value(&flag)?;
-                let rows = v
-                    .split(',')
-                    .map(str::parse)
-                    .collect::<Result<Vec<usize>, _>>();
-                o.rows = Some(rows.map_err(|_| {
-                    Error::invalid_parameter(&flag, &v, "a comma-separated list of row counts")
-                })?);
-            }
+            "--rows" => o.rows = Some(flags.counts(&flag)?),
             "--out" => o.out = Some(PathBuf::from(flags.value(&flag)?)),
             "--ghost-fluid" => o.ghost_fluid = flags.ghost_fluid(&flag)?,
             other => {
@@ -215,14 +205,5 @@ fn write_fields(sim: &plate::Sim, d: &Decomposition, dir: &std::path::Path) -> R
 }
 
 fn main() {
-    let Some((universe, _)) = mpi::initialize_with_threading(Threading::Serialized) else {
-        eprintln!("error: MPI could not be initialised");
-        std::process::exit(1);
-    };
-    let result = Mpi::new(universe.world()).and_then(|inner| run(Arc::new(Counted::new(inner))));
-    if let Err(e) = result {
-        eprintln!("error: {e}");
-        drop(universe);
-        std::process::exit(1);
-    }
+    run_on_ranks(run);
 }

@@ -22,26 +22,26 @@
 use std::sync::Arc;
 use std::time::Instant;
 
-use mpi::environment::Threading;
 use solidfluid::model::Vector;
-use solidfluid::parallel::{Communicator, Decomposition, Mpi};
+use solidfluid::parallel::{Communicator, Decomposition};
 use solidfluid::relax::impact_relaxations;
 use solidfluid::riemann::Hllc;
 use solidfluid::scheme::{Grid2, PlaneSimulation, TimeStepping};
-use solidfluid::{Error, Result};
+use solidfluid::Result;
 
 #[path = "common/args.rs"]
 mod args;
 #[path = "common/copper_air.rs"]
 mod copper_air;
-#[path = "common/counted.rs"]
-mod counted;
+#[path = "common/ranks.rs"]
+mod ranks;
 #[path = "common/taylor.rs"]
 mod taylor;
 use args::{Flags, unknown};
-use counted::{Counted, max_over_ranks};
+use ranks::{Counted, max_over_ranks, run_on_ranks};
 use taylor::{
-    Measures, OUTPUT_TIMES, REST, Setup, Sim, State, initial_column_mass, mean_velocity, row_sums,
+    Measures, OUTPUT_TIMES, REST, Run, Setup, Sim, State, initial_column_mass, mean_velocity,
+    row_sums, summary,
 };
 
 struct Options {
@@ -65,16 +65,7 @@ fn options() -> Result<Options> {
             "--cells" => o.setup.cells = flags.cells(&flag, 14)?,
             "--end" => o.end = flags.time(&flag)?,
             "--threads" => o.setup.threads = Some(flags.cells(&flag, 1)?),
-            "--rows" => {
-                let v = flags.value(&flag)?;
-                let rows = v
-                    .split(',')
-                    .map(str::parse)
-                    .collect::<Result<Vec<usize>, _>>();
-                o.rows = Some(rows.map_err(|_| {
-                    Error::invalid_parameter(&flag, &v, "a comma-separated list of row counts")
-                })?);
-            }
+            "--rows" => o.rows = Some(flags.counts(&flag)?),
             other => {
                 return Err(unknown(
                     other,
@@ -248,34 +239,17 @@ fn run(comm: Arc<Counted>) -> Result<()> {
             end
         }
     };
-    let updates = (nx * ny * sim.steps()) as f64;
-    println!(
-        "summary: ranks={} cells={} steps={} t={:e} wall_s={wall_s:.1} \
-         cell_updates_per_s={:.3e} t_rest={t_rest:e} wall_s_rest={wall_rest:.1} L1_mm={:.3} \
-         X_mass_mm={:.3} X_contour_mm={:.3} sigma_Y_mass_MPa={:.1} sigma_Y_contour_MPa={:.1}",
-        d.size(),
-        nx * ny,
-        sim.steps(),
-        sim.time(),
-        updates / wall_s,
-        m.l1 * 1e3,
-        m.x_mass * 1e3,
-        m.x_contour * 1e3,
-        m.sigma_mass() * 1e-6,
-        m.sigma_contour() * 1e-6
-    );
+    let run = Run {
+        steps: sim.steps(),
+        t: sim.time(),
+        wall_s,
+        t_rest,
+        wall_rest,
+    };
+    println!("summary: ranks={} {}", d.size(), summary(&g, &run, &m));
     Ok(())
 }
 
 fn main() {
-    let Some((universe, _)) = mpi::initialize_with_threading(Threading::Serialized) else {
-        eprintln!("error: MPI could not be initialised");
-        std::process::exit(1);
-    };
-    let result = Mpi::new(universe.world()).and_then(|inner| run(Arc::new(Counted::new(inner))));
-    if let Err(e) = result {
-        eprintln!("error: {e}");
-        drop(universe);
-        std::process::exit(1);
-    }
+    run_on_ranks(run);
 }

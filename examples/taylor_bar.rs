@@ -83,8 +83,8 @@ mod taylor;
 use args::{Flags, unknown};
 use fields::write_fields;
 use taylor::{
-    DEFORMED, INTERFACE, LENGTH, Measures, OUTPUT_TIMES, RADIUS, REST, ROD_R, Setup, Sim,
-    initial_column_mass, mixture_density, solid_rms_speed, solid_velocity,
+    DEFORMED, INTERFACE, LENGTH, Measures, OUTPUT_TIMES, RADIUS, REST, ROD_R, Run, Setup, Sim,
+    initial_column_mass, mixture_density, solid_rms_speed, solid_velocity, summary,
 };
 
 struct Options {
@@ -346,20 +346,13 @@ fn main() -> Result<()> {
             (sim.time(), wall_s, end)
         }
     };
-    let updates = (nx * ny * sim.steps()) as f64;
-    println!(
-        "summary: cells={} steps={} t={:e} wall_s={wall_s:.1} cell_updates_per_s={:.3e} \
-         t_rest={t_rest:e} wall_s_rest={wall_rest:.1} L1_mm={:.3} X_mass_mm={:.3} \
-         X_contour_mm={:.3} sigma_Y_mass_MPa={:.1} sigma_Y_contour_MPa={:.1}",
-        nx * ny,
-        sim.steps(),
-        sim.time(),
-        updates / wall_s,
-        m.l1 * 1e3,
-        m.x_mass * 1e3,
-        m.x_contour * 1e3,
-        m.sigma_mass() * 1e-6,
-        m.sigma_contour() * 1e-6
-    );
+    let run = Run {
+        steps: sim.steps(),
+        t: sim.time(),
+        wall_s,
+        t_rest,
+        wall_rest,
+    };
+    println!("summary: {}", summary(sim.grid(), &run, &m));
     Ok(())
 }

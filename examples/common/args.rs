@@ -73,6 +73,15 @@ impl Flags {
     pub fn time(&mut self, flag: &str) -> Result<f64> {
         self.parsed(flag, |&t: &f64| t > 0.0 && t.is_finite(), "a time > 0 (s)")
     }
+
+    /// The value of `flag` as a comma-separated list of counts (`120,180`).
+    pub fn counts(&mut self, flag: &str) -> Result<Vec<usize>> {
+        let v = self.value(flag)?;
+        v.split(',')
+            .map(str::parse)
+            .collect::<std::result::Result<Vec<usize>, _>>()
+            .map_err(|_| Error::invalid_parameter(flag, &v, "a comma-separated list of row counts"))
+    }
 }
 
 /// The error for a flag the example does not know; `expected` lists the known ones.

@@ -302,3 +302,42 @@ impl Measures {
         taylor_yield(self.l1, self.x_contour)
     }
 }
+
+/// The times of a run that its summary line reports.
+pub struct Run {
+    /// Steps taken.
+    pub steps: usize,
+    /// The time reached (s).
+    pub t: f64,
+    /// Wall time of the stepping (s).
+    pub wall_s: f64,
+    /// When the rod came to rest, or the end if it did not (s).
+    pub t_rest: f64,
+    /// Wall time to `t_rest` (s).
+    pub wall_rest: f64,
+}
+
+/// The one-line summary of a run on the grid `g` with the measures `m` at rest (or at
+/// the end), `key=value` pairs that scripts read: cells, steps, times, the rate in
+/// cell-updates per second, `L1`, both `X` and both Taylor yield strengths.
+pub fn summary(g: &Grid2<f64>, run: &Run, m: &Measures) -> String {
+    let (nx, ny) = g.cells();
+    let updates = (nx * ny * run.steps) as f64;
+    format!(
+        "cells={} steps={} t={:e} wall_s={:.1} cell_updates_per_s={:.3e} t_rest={:e} \
+         wall_s_rest={:.1} L1_mm={:.3} X_mass_mm={:.3} X_contour_mm={:.3} \
+         sigma_Y_mass_MPa={:.1} sigma_Y_contour_MPa={:.1}",
+        nx * ny,
+        run.steps,
+        run.t,
+        run.wall_s,
+        updates / run.wall_s,
+        run.t_rest,
+        run.wall_rest,
+        m.l1 * 1e3,
+        m.x_mass * 1e3,
+        m.x_contour * 1e3,
+        m.sigma_mass() * 1e-6,
+        m.sigma_contour() * 1e-6
+    )
+}

@@ -1,10 +1,31 @@
-//! [`Mpi`] counting what a rank sends and the time it waits, shared by the MPI examples.
+//! What the MPI examples share: starting MPI and running on the ranks
+//! ([`run_on_ranks`]), and a communicator that counts what a rank sends and the time it
+//! spends in communication ([`Counted`]).
 #![allow(dead_code)]
 
+use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
 
+use mpi::environment::Threading;
+use solidfluid::Result;
 use solidfluid::parallel::{Communicator, Mpi, Neighbour};
+
+/// Initialises MPI (`Threading::Serialized`, which the driver needs), runs `run` on
+/// this rank with a [`Counted`] communicator of the world, and exits with an error
+/// message and status 1 if MPI cannot start or `run` fails.
+pub fn run_on_ranks(run: fn(Arc<Counted>) -> Result<()>) {
+    let Some((universe, _)) = mpi::initialize_with_threading(Threading::Serialized) else {
+        eprintln!("error: MPI could not be initialised");
+        std::process::exit(1);
+    };
+    let result = Mpi::new(universe.world()).and_then(|inner| run(Arc::new(Counted::new(inner))));
+    if let Err(e) = result {
+        eprintln!("error: {e}");
+        drop(universe);
+        std::process::exit(1);
+    }
+}
 
 /// [`Mpi`], counting the bytes this rank sends and the time it spends in each call.
 #[derive(Debug)]

@@ -23,13 +23,11 @@ use std::path::PathBuf;
 use std::sync::Arc;
 use std::time::Instant;
 
+use solidfluid::Result;
 use solidfluid::model::{GhostFluid, Model, SolidFluid, Vector};
 use solidfluid::output::{Field, ImageGrid, write_pvti, write_vti_piece};
 use solidfluid::parallel::{Communicator, Decomposition};
-use solidfluid::relax::impact_relaxations;
-use solidfluid::riemann::Hllc;
-use solidfluid::scheme::{PlaneSimulation, TimeStepping};
-use solidfluid::Result;
+use solidfluid::scheme::TimeStepping;
 
 #[path = "common/args.rs"]
 mod args;
@@ -40,7 +38,7 @@ mod plate;
 #[path = "common/ranks.rs"]
 mod ranks;
 use args::{Flags, unknown};
-use ranks::{Counted, max_over_ranks, run_on_ranks};
+use ranks::{Counted, distributed_impact, max_over_ranks, run_on_ranks};
 
 type State = <SolidFluid as Model<f64>>::State;
 
@@ -90,22 +88,8 @@ fn run(comm: Arc<Counted>) -> Result<()> {
     let root = comm.rank() == 0;
     let scene = plate::scene(o.cells, Some(o.threads), o.ghost_fluid)?;
     let shared: Arc<dyn Communicator> = comm.clone();
-    let d = match o.rows.clone() {
-        Some(rows) => Decomposition::new(shared, rows)?,
-        None => Decomposition::even(shared, o.cells)?,
-    };
-    let owned = d.owned(d.rank());
-    let nx = o.cells;
-    let mine = scene.states[nx * owned.start..nx * owned.end].to_vec();
-    let mut sim = PlaneSimulation::new_distributed(
-        scene.model,
-        Hllc,
-        impact_relaxations(),
-        scene.grid,
-        scene.settings,
-        d.clone(),
-        mine,
-    )?;
+    let parts = (scene.model, scene.grid, scene.settings);
+    let (d, mut sim) = distributed_impact(shared, o.rows.clone(), parts, &scene.states)?;
     if root {
         println!(
             "plate impact: {0}×{0} cells on {1} ranks (rows {2:?}), {3} thread(s) each",

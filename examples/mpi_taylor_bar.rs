@@ -22,12 +22,10 @@
 use std::sync::Arc;
 use std::time::Instant;
 
-use solidfluid::model::Vector;
-use solidfluid::parallel::{Communicator, Decomposition};
-use solidfluid::relax::impact_relaxations;
-use solidfluid::riemann::Hllc;
-use solidfluid::scheme::{Grid2, PlaneSimulation, TimeStepping};
 use solidfluid::Result;
+use solidfluid::model::Vector;
+use solidfluid::parallel::Communicator;
+use solidfluid::scheme::{Grid2, TimeStepping};
 
 #[path = "common/args.rs"]
 mod args;
@@ -38,7 +36,7 @@ mod ranks;
 #[path = "common/taylor.rs"]
 mod taylor;
 use args::{Flags, unknown};
-use ranks::{Counted, max_over_ranks, run_on_ranks};
+use ranks::{Counted, distributed_impact, max_over_ranks, run_on_ranks};
 use taylor::{
     Measures, OUTPUT_TIMES, REST, Run, Setup, Sim, State, initial_column_mass, mean_velocity,
     row_sums, summary,
@@ -148,21 +146,8 @@ fn run(comm: Arc<Counted>) -> Result<()> {
     let (nx, ny) = g.cells();
     let m0 = initial_column_mass(&g, &scene.states);
     let shared: Arc<dyn Communicator> = comm.clone();
-    let d = match o.rows.clone() {
-        Some(rows) => Decomposition::new(shared, rows)?,
-        None => Decomposition::even(shared, ny)?,
-    };
-    let owned = d.owned(d.rank());
-    let mine = scene.states[nx * owned.start..nx * owned.end].to_vec();
-    let mut sim = PlaneSimulation::new_distributed(
-        scene.model,
-        Hllc,
-        impact_relaxations(),
-        g,
-        scene.settings,
-        d.clone(),
-        mine,
-    )?;
+    let parts = (scene.model, g, scene.settings);
+    let (d, mut sim) = distributed_impact(shared, o.rows.clone(), parts, &scene.states)?;
     if root {
         println!(
             "Taylor bar: {nx}×{ny} cells on {} ranks (radial rows {:?}), {} thread(s) each, \
@@ -239,13 +224,7 @@ fn run(comm: Arc<Counted>) -> Result<()> {
             end
         }
     };
-    let run = Run {
-        steps: sim.steps(),
-        t: sim.time(),
-        wall_s,
-        t_rest,
-        wall_rest,
-    };
+    let run = Run::of(&sim, wall_s, t_rest, wall_rest);
     println!("summary: ranks={} {}", d.size(), summary(&g, &run, &m));
     Ok(())
 }

@@ -346,13 +346,7 @@ fn main() -> Result<()> {
             (sim.time(), wall_s, end)
         }
     };
-    let run = Run {
-        steps: sim.steps(),
-        t: sim.time(),
-        wall_s,
-        t_rest,
-        wall_rest,
-    };
+    let run = Run::of(&sim, wall_s, t_rest, wall_rest);
     println!("summary: {}", summary(sim.grid(), &run, &m));
     Ok(())
 }

@@ -9,7 +9,35 @@ use std::time::Instant;
 
 use mpi::environment::Threading;
 use solidfluid::Result;
-use solidfluid::parallel::{Communicator, Mpi, Neighbour};
+use solidfluid::model::{Model, SolidFluid};
+use solidfluid::parallel::{Communicator, Decomposition, Mpi, Neighbour};
+use solidfluid::relax::{ImpactRelaxations, impact_relaxations};
+use solidfluid::riemann::Hllc;
+use solidfluid::scheme::{Grid2, PlaneSettings, PlaneSimulation};
+
+/// The simulation of an impact scene (copper and air, HLLC, the paper's relaxations).
+pub type ImpactSim = PlaneSimulation<f64, SolidFluid, Hllc, ImpactRelaxations<f64>>;
+
+/// This rank's part of an impact scene whose whole grid `g` holds `states`
+/// (row-major): the slabs (`rows` per rank, or as equal as can be) and the simulation
+/// of this rank's slab. Collective.
+pub fn distributed_impact(
+    comm: Arc<dyn Communicator>,
+    rows: Option<Vec<usize>>,
+    (model, g, settings): (SolidFluid, Grid2<f64>, PlaneSettings<f64>),
+    states: &[<SolidFluid as Model<f64>>::State],
+) -> Result<(Decomposition, ImpactSim)> {
+    let (nx, ny) = g.cells();
+    let d = match rows {
+        Some(rows) => Decomposition::new(comm, rows)?,
+        None => Decomposition::even(comm, ny)?,
+    };
+    let owned = d.owned(d.rank());
+    let mine = states[nx * owned.start..nx * owned.end].to_vec();
+    let relax = impact_relaxations();
+    let sim = PlaneSimulation::new_distributed(model, Hllc, relax, g, settings, d.clone(), mine)?;
+    Ok((d, sim))
+}
 
 /// Initialises MPI (`Threading::Serialized`, which the driver needs), runs `run` on
 /// this rank with a [`Counted`] communicator of the world, and exits with an error

@@ -13,7 +13,7 @@ use solidfluid::relax::{ImpactRelaxations, impact_relaxations};
 use solidfluid::riemann::Hllc;
 use solidfluid::scheme::{
     Boundary, Geometry, Grid, Grid2, Limiter, PlaneBoundaries, PlaneSettings, PlaneSimulation,
-    Reconstruction, Splitting,
+    Reconstruction, Splitting, TimeStepping,
 };
 use solidfluid::{Fluid, Result, Solid, presets};
 
@@ -315,6 +315,19 @@ pub struct Run {
     pub t_rest: f64,
     /// Wall time to `t_rest` (s).
     pub wall_rest: f64,
+}
+
+impl Run {
+    /// The steps and time of `sim`, with the wall time of its stepping and the rest.
+    pub fn of(sim: &Sim, wall_s: f64, t_rest: f64, wall_rest: f64) -> Self {
+        Run {
+            steps: sim.steps(),
+            t: sim.time(),
+            wall_s,
+            t_rest,
+            wall_rest,
+        }
+    }
 }
 
 /// The one-line summary of a run on the grid `g` with the measures `m` at rest (or at

@@ -13,11 +13,11 @@
 //! in `taylor_bar`; the run goes to `--end T` (default 100 µs); `--threads K` gives each
 //! rank a pool of `K` threads (default 1); `--rows A,B,...` sets each rank's slab of
 //! radial rows (default: as equal as can be). The steps end at `taylor_bar`'s output
-//! times, as there, and the rest criterion is `taylor_bar`'s,
-//! taken every step from every rank's row sums, added in row order. Rank 0 gathers the
-//! whole grid when the rod comes to rest and at the end, and prints the measures and the
-//! summary line of `taylor_bar` (with the ranks and the time the slowest rank spent in
-//! communication); it writes no figures or fields: `taylor_bar` does that.
+//! times, as there, and the rest criterion is `taylor_bar`'s, taken every step from
+//! every rank's row sums, added in row order. Rank 0 gathers the whole grid when the rod
+//! comes to rest and at the end, and prints each rank's time in communication and the
+//! summary line of `taylor_bar` (after the number of ranks). It writes no figures or
+//! fields: `taylor_bar` does that.
 
 use std::sync::Arc;
 use std::time::Instant;

@@ -38,7 +38,7 @@ mod plate;
 #[path = "common/ranks.rs"]
 mod ranks;
 use args::{Flags, unknown};
-use ranks::{Counted, distributed_impact, max_over_ranks, run_on_ranks};
+use ranks::{Counted, max_over_ranks, run_on_ranks};
 
 type State = <SolidFluid as Model<f64>>::State;
 
@@ -88,8 +88,7 @@ fn run(comm: Arc<Counted>) -> Result<()> {
     let root = comm.rank() == 0;
     let scene = plate::scene(o.cells, Some(o.threads), o.ghost_fluid)?;
     let shared: Arc<dyn Communicator> = comm.clone();
-    let parts = (scene.model, scene.grid, scene.settings);
-    let (d, mut sim) = distributed_impact(shared, o.rows.clone(), parts, &scene.states)?;
+    let (d, mut sim) = scene.distributed(shared, o.rows.clone())?;
     if root {
         println!(
             "plate impact: {0}×{0} cells on {1} ranks (rows {2:?}), {3} thread(s) each",

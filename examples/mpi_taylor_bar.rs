@@ -36,7 +36,7 @@ mod ranks;
 #[path = "common/taylor.rs"]
 mod taylor;
 use args::{Flags, unknown};
-use ranks::{Counted, distributed_impact, max_over_ranks, run_on_ranks};
+use ranks::{Counted, all_values, max_over_ranks, run_on_ranks};
 use taylor::{
     Measures, OUTPUT_TIMES, REST, Run, Setup, Sim, State, initial_column_mass, mean_velocity,
     row_sums, summary,
@@ -75,32 +75,14 @@ fn options() -> Result<Options> {
     Ok(o)
 }
 
-/// Little-endian bytes of `values`.
-fn bytes_of(values: impl IntoIterator<Item = f64>) -> Vec<u8> {
-    values.into_iter().flat_map(f64::to_le_bytes).collect()
-}
-
-/// The `f64`s of little-endian `bytes`.
-fn values_of(bytes: &[u8]) -> impl Iterator<Item = f64> + '_ {
-    bytes
-        .chunks_exact(8)
-        .map(|b| f64::from_le_bytes(b.try_into().expect("8 bytes")))
-}
-
 /// The solid's mean axial velocity over the whole grid: every rank's row sums, gathered
 /// on every rank and added in row order, as `taylor::solid_velocity` adds them on one
 /// rank. Collective.
 fn solid_velocity(sim: &Sim, comm: &dyn Communicator) -> f64 {
-    let mine = bytes_of(row_sums(sim).into_iter().flat_map(|(p, m)| [p, m]));
-    let rows: Vec<(f64, f64)> = comm
-        .all_gather(&mine)
-        .iter()
-        .flat_map(|b| {
-            let v: Vec<f64> = values_of(b).collect();
-            v.chunks_exact(2)
-                .map(|pm| (pm[0], pm[1]))
-                .collect::<Vec<_>>()
-        })
+    let mine = row_sums(sim).into_iter().flat_map(|(p, m)| [p, m]);
+    let rows: Vec<(f64, f64)> = all_values(comm, mine)
+        .chunks_exact(2)
+        .map(|pm| (pm[0], pm[1]))
         .collect();
     mean_velocity(&rows)
 }
@@ -146,8 +128,7 @@ fn run(comm: Arc<Counted>) -> Result<()> {
     let (nx, ny) = g.cells();
     let m0 = initial_column_mass(&g, &scene.states);
     let shared: Arc<dyn Communicator> = comm.clone();
-    let parts = (scene.model, g, scene.settings);
-    let (d, mut sim) = distributed_impact(shared, o.rows.clone(), parts, &scene.states)?;
+    let (d, mut sim) = scene.distributed(shared, o.rows.clone())?;
     if root {
         println!(
             "Taylor bar: {nx}×{ny} cells on {} ranks (radial rows {:?}), {} thread(s) each, \
@@ -184,7 +165,7 @@ fn run(comm: Arc<Counted>) -> Result<()> {
     }
     let elapsed = start.elapsed().as_secs_f64();
     let waited = comm.totals().1 - comm0;
-    let waits = comm.all_gather(&waited.to_le_bytes());
+    let waits = all_values(&*comm, [waited]);
     let wall_s = max_over_ranks(&*comm, elapsed);
     let u_end = solid_velocity(&sim, &*comm);
     let end = measure(&sim, &*comm, &g, m0)?;
@@ -196,11 +177,7 @@ fn run(comm: Arc<Counted>) -> Result<()> {
     let Some(end) = end else {
         return Ok(());
     };
-    let waits: Vec<String> = waits
-        .iter()
-        .flat_map(|b| values_of(b).collect::<Vec<_>>())
-        .map(|w| format!("{w:.1}"))
-        .collect();
+    let waits: Vec<String> = waits.iter().map(|w| format!("{w:.1}")).collect();
     println!(
         "{wall_s:.1} s of stepping; each rank's time in communication (s), waiting for the \
          others included: {}",

@@ -5,14 +5,13 @@
 //! includes it includes `copper_air.rs` as `copper_air` too.
 #![allow(dead_code)]
 
-use crate::copper_air::cell;
+pub use crate::copper_air::Sim;
+use crate::copper_air::{Scene, cell};
 use solidfluid::geometry::{Shape, coverage};
-use solidfluid::model::{GhostFluid, Model, SolidFluid};
-use solidfluid::relax::{ImpactRelaxations, impact_relaxations};
-use solidfluid::riemann::Hllc;
+use solidfluid::model::{GhostFluid, SolidFluid};
 use solidfluid::scheme::{
-    Boundary, Geometry, Grid, Grid2, Limiter, PlaneBoundaries, PlaneSettings, PlaneSimulation,
-    Reconstruction, Splitting,
+    Boundary, Geometry, Grid, Grid2, Limiter, PlaneBoundaries, PlaneSettings, Reconstruction,
+    Splitting,
 };
 use solidfluid::{Fluid, Result, Solid, presets};
 
@@ -24,20 +23,6 @@ pub const EPS: f64 = 1e-4;
 pub const SPEED: f64 = 800.0;
 /// The plate's impacted face, `x` (m).
 pub const CONTACT: f64 = 0.30;
-
-/// The relaxations of the paper's impact scenes.
-pub type Relax = ImpactRelaxations<f64>;
-/// The simulation of the scene.
-pub type Sim = PlaneSimulation<f64, SolidFluid, Hllc, Relax>;
-
-/// The scene on `cells` × `cells`: its model, grid, settings and the states of every
-/// cell (row-major, `x` fastest).
-pub struct Scene {
-    pub model: SolidFluid,
-    pub grid: Grid2<f64>,
-    pub settings: PlaneSettings<f64>,
-    pub states: Vec<<SolidFluid as Model<f64>>::State>,
-}
 
 /// Layout (spec §8.2; the paper gives no coordinates): plate `x` in [0.30, 0.40] m,
 /// `y` in [0.10, 0.60] m; projectile `x` in [0.199, 0.299] m, `y` in [0.30, 0.40] m.
@@ -82,18 +67,4 @@ pub fn scene(
         settings,
         states,
     })
-}
-
-impl Scene {
-    /// The scene's simulation on one process.
-    pub fn simulation(self) -> Result<Sim> {
-        PlaneSimulation::new(
-            self.model,
-            Hllc,
-            impact_relaxations(),
-            self.grid,
-            self.settings,
-            self.states,
-        )
-    }
 }

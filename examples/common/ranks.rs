@@ -1,6 +1,7 @@
 //! What the MPI examples share: starting MPI and running on the ranks
-//! ([`run_on_ranks`]), and a communicator that counts what a rank sends and the time it
-//! spends in communication ([`Counted`]).
+//! ([`run_on_ranks`]), a communicator that counts what a rank sends and the time it
+//! spends in communication ([`Counted`]), and every rank's numbers on every rank
+//! ([`all_values`]).
 #![allow(dead_code)]
 
 use std::sync::Arc;
@@ -9,35 +10,7 @@ use std::time::Instant;
 
 use mpi::environment::Threading;
 use solidfluid::Result;
-use solidfluid::model::{Model, SolidFluid};
-use solidfluid::parallel::{Communicator, Decomposition, Mpi, Neighbour};
-use solidfluid::relax::{ImpactRelaxations, impact_relaxations};
-use solidfluid::riemann::Hllc;
-use solidfluid::scheme::{Grid2, PlaneSettings, PlaneSimulation};
-
-/// The simulation of an impact scene (copper and air, HLLC, the paper's relaxations).
-pub type ImpactSim = PlaneSimulation<f64, SolidFluid, Hllc, ImpactRelaxations<f64>>;
-
-/// This rank's part of an impact scene whose whole grid `g` holds `states`
-/// (row-major): the slabs (`rows` per rank, or as equal as can be) and the simulation
-/// of this rank's slab. Collective.
-pub fn distributed_impact(
-    comm: Arc<dyn Communicator>,
-    rows: Option<Vec<usize>>,
-    (model, g, settings): (SolidFluid, Grid2<f64>, PlaneSettings<f64>),
-    states: &[<SolidFluid as Model<f64>>::State],
-) -> Result<(Decomposition, ImpactSim)> {
-    let (nx, ny) = g.cells();
-    let d = match rows {
-        Some(rows) => Decomposition::new(comm, rows)?,
-        None => Decomposition::even(comm, ny)?,
-    };
-    let owned = d.owned(d.rank());
-    let mine = states[nx * owned.start..nx * owned.end].to_vec();
-    let relax = impact_relaxations();
-    let sim = PlaneSimulation::new_distributed(model, Hllc, relax, g, settings, d.clone(), mine)?;
-    Ok((d, sim))
-}
+use solidfluid::parallel::{Communicator, Mpi, Neighbour};
 
 /// Initialises MPI (`Threading::Serialized`, which the driver needs), runs `run` on
 /// this rank with a [`Counted`] communicator of the world, and exits with an error
@@ -121,10 +94,18 @@ impl Communicator for Counted {
     }
 }
 
-/// The largest of every rank's `value`.
+/// The largest of every rank's `value`. Collective.
 pub fn max_over_ranks(comm: &dyn Communicator, value: f64) -> f64 {
-    comm.all_gather(&value.to_le_bytes())
+    all_values(comm, [value]).into_iter().fold(0.0, f64::max)
+}
+
+/// Every rank's `values`, concatenated in rank order, on every rank (through
+/// [`Communicator::all_gather`], as little-endian bytes). Collective.
+pub fn all_values(comm: &dyn Communicator, values: impl IntoIterator<Item = f64>) -> Vec<f64> {
+    let bytes: Vec<u8> = values.into_iter().flat_map(f64::to_le_bytes).collect();
+    comm.all_gather(&bytes)
         .iter()
-        .filter_map(|b| b.as_slice().try_into().ok().map(f64::from_le_bytes))
-        .fold(0.0, f64::max)
+        .flat_map(|b| b.chunks_exact(8))
+        .map(|b| f64::from_le_bytes(b.try_into().expect("chunks of 8 bytes")))
+        .collect()
 }

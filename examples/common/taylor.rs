@@ -5,15 +5,14 @@
 //! `copper_air` too.
 #![allow(dead_code)]
 
-use crate::copper_air::{RHO_CU, cell};
+use crate::copper_air::{RHO_CU, Scene, cell};
+pub use crate::copper_air::{Sim, State};
 use rayon::prelude::*;
 use solidfluid::geometry::{Shape, coverage};
-use solidfluid::model::{GhostFluid, Model, SolidFluid, Wall};
-use solidfluid::relax::{ImpactRelaxations, impact_relaxations};
-use solidfluid::riemann::Hllc;
+use solidfluid::model::{GhostFluid, SolidFluid, Wall};
 use solidfluid::scheme::{
-    Boundary, Geometry, Grid, Grid2, Limiter, PlaneBoundaries, PlaneSettings, PlaneSimulation,
-    Reconstruction, Splitting, TimeStepping,
+    Boundary, Geometry, Grid, Grid2, Limiter, PlaneBoundaries, PlaneSettings, Reconstruction,
+    Splitting, TimeStepping,
 };
 use solidfluid::{Fluid, Result, Solid, presets};
 
@@ -38,13 +37,6 @@ pub const DEFORMED: f64 = 0.02;
 /// The times of `taylor_bar`'s outputs (s): its steps end there, so a run that is to
 /// give its results stops its steps there too.
 pub const OUTPUT_TIMES: [f64; 5] = [2.5e-6, 20e-6, 40e-6, 80e-6, 100e-6];
-
-/// The relaxations of the paper's impact scenes.
-pub type Relax = ImpactRelaxations<f64>;
-/// The simulation of the scene.
-pub type Sim = PlaneSimulation<f64, SolidFluid, Hllc, Relax>;
-/// The stored state of a cell.
-pub type State = <SolidFluid as Model<f64>>::State;
 
 /// The settings a run of the scene may change.
 #[derive(Debug, Clone, Copy)]
@@ -88,15 +80,7 @@ impl Setup {
     /// the axis a slip wall, the far sides transmissive. Cells cut by the rod's surface
     /// take the area fraction it covers (4 × 4 sub-samples).
     pub fn simulation(&self) -> Result<Sim> {
-        let s = self.scene()?;
-        PlaneSimulation::new(
-            s.model,
-            Hllc,
-            impact_relaxations(),
-            s.grid,
-            s.settings,
-            s.states,
-        )
+        self.scene()?.simulation()
     }
 
     /// The parts of [`Setup::simulation`]: a distributed run gives each rank its rows of
@@ -131,18 +115,6 @@ impl Setup {
             states,
         })
     }
-}
-
-/// The scene of a [`Setup`] before it becomes a simulation.
-pub struct Scene {
-    /// Copper and air, with sliding.
-    pub model: SolidFluid,
-    /// The axial × radial grid.
-    pub grid: Grid2<f64>,
-    /// The numerics, boundaries and geometry.
-    pub settings: PlaneSettings<f64>,
-    /// Every cell's state at `t = 0`, row-major.
-    pub states: Vec<State>,
 }
 
 /// The solid's mean axial velocity: its momentum over its mass (m/s).

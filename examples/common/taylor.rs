@@ -7,7 +7,6 @@
 
 use crate::copper_air::{RHO_CU, Scene, cell};
 pub use crate::copper_air::{Sim, State};
-use rayon::prelude::*;
 use solidfluid::geometry::{Shape, coverage};
 use solidfluid::model::{GhostFluid, SolidFluid, Wall};
 use solidfluid::scheme::{
@@ -129,25 +128,16 @@ pub fn solid_velocity(sim: &Sim) -> f64 {
 
 /// For each of `sim`'s rows ([`PlaneSimulation::owned_rows`]), in order: the solid's
 /// axial momentum `sum alpha_s rho_s u r` and its mass `sum alpha_s rho_s r` over the
-/// row (per unit `2 pi dr dx`), each row taking its radius `r` once, summed in
-/// parallel in the simulation's threads.
+/// row (per unit `2 pi dr dx`), each cell in order of increasing `x`, the rows in
+/// parallel in the simulation's threads ([`PlaneSimulation::fold_rows`]).
 pub fn row_sums(sim: &Sim) -> Vec<(f64, f64)> {
-    let nx = sim.grid().x.cells();
-    let first = sim.owned_rows().start;
-    sim.install(|| {
-        sim.states()
-            .par_chunks(nx)
-            // One task per row, as the simulation's own loops over lines: the threads
-            // then finish together.
-            .with_max_len(1)
-            .enumerate()
-            .map(|(j, row)| {
-                let r = sim.grid().y.centre(first + j);
-                row.iter().fold((0.0, 0.0), |(p, m), s| {
-                    (p + s[2] * s[0] / (s[0] + s[1]) * r, m + s[0] * r)
-                })
-            })
-            .collect()
+    let radius = |j: usize| sim.grid().y.centre(j);
+    // In the frame the states are held in: every other step ends with a sweep in `r`,
+    // and `sim.states()` would then change the whole grid to the axial frame first.
+    sim.fold_rows((0.0, 0.0), |(p, m), j, s| {
+        let r = radius(j);
+        *p += s[2] * s[0] / (s[0] + s[1]) * r;
+        *m += s[0] * r;
     })
 }
 

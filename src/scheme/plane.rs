@@ -1,7 +1,7 @@
 //! The 2D plane driver: dimensional splitting over a uniform Cartesian grid, every
 //! grid line swept by the same 1D scheme as [`super::Simulation`].
 
-use std::sync::{Arc, Mutex, MutexGuard, PoisonError};
+use std::sync::{Arc, Mutex, MutexGuard, OnceLock, PoisonError};
 
 use rayon::prelude::*;
 
@@ -178,9 +178,84 @@ impl<S> Buffers<S> {
         self.states.pop().unwrap_or_default()
     }
 
-    /// Keeps `v` for a later step.
+    /// Keeps `v` for a later step, unless it has no memory to reuse.
     fn keep_states(&mut self, v: Vec<S>) {
-        self.states.push(v);
+        if v.capacity() > 0 {
+            self.states.push(v);
+        }
+    }
+}
+
+/// The stored states in the two frames: those of the `x`-frame, which
+/// [`PlaneSimulation::states`] shows, and after a step that ended with a `y`-sweep those
+/// of the `y`-frame that it made. The next step begins with a `y`-sweep and reads the
+/// latter; the `x`-frame states are made from them only when something reads them
+/// (a frame change of the whole grid every other step was 1–2 % of the Taylor bar's
+/// time at 700 × 300 cells, `docs/performance.md`, change 41). At least one of the two
+/// is current.
+#[derive(Debug)]
+struct Frames<S> {
+    /// The `x`-frame states, once current.
+    x: OnceLock<Vec<S>>,
+    /// The `y`-frame states, while current.
+    y: Option<Vec<S>>,
+    /// The vector the `x`-frame states are made into while they are not current (the
+    /// stale ones, to be overwritten).
+    stale: Mutex<Vec<S>>,
+}
+
+impl<S: Clone> Clone for Frames<S> {
+    fn clone(&self) -> Self {
+        Frames {
+            x: self.x.clone(),
+            y: self.y.clone(),
+            stale: Mutex::default(),
+        }
+    }
+}
+
+impl<S> Frames<S> {
+    /// Current `x`-frame states only.
+    fn of_x(x: Vec<S>) -> Self {
+        Frames {
+            x: OnceLock::from(x),
+            y: None,
+            stale: Mutex::default(),
+        }
+    }
+
+    /// The `x`-frame states, made by `make(y, into)` from the `y`-frame ones into a
+    /// vector of their size if they are not current.
+    fn x(&self, make: impl FnOnce(&[S], &mut Vec<S>)) -> &Vec<S> {
+        self.x.get_or_init(|| {
+            let mut stale = self.stale.lock().unwrap_or_else(PoisonError::into_inner);
+            let mut into = std::mem::take(&mut *stale);
+            make(self.y.as_deref().unwrap_or_default(), &mut into);
+            into
+        })
+    }
+
+    /// New current `x`-frame states; the old vectors go to `buffers`.
+    fn set_x(&mut self, x: Vec<S>, buffers: &mut Buffers<S>) {
+        for old in [self.x.take(), self.y.take(), Some(self.take_stale())] {
+            buffers.keep_states(old.unwrap_or_default());
+        }
+        self.x = OnceLock::from(x);
+    }
+
+    /// New current `y`-frame states, the `x`-frame ones not current until read; the old
+    /// `y`-frame vector goes to `buffers`.
+    fn set_y(&mut self, y: Vec<S>, buffers: &mut Buffers<S>) {
+        if let Some(old) = self.x.take() {
+            let stale = self.stale.get_mut().unwrap_or_else(PoisonError::into_inner);
+            buffers.keep_states(std::mem::replace(stale, old));
+        }
+        buffers.keep_states(self.y.replace(y).unwrap_or_default());
+    }
+
+    /// The stale `x`-frame vector, leaving an empty one.
+    fn take_stale(&mut self) -> Vec<S> {
+        std::mem::take(self.stale.get_mut().unwrap_or_else(PoisonError::into_inner))
     }
 }
 
@@ -379,12 +454,10 @@ pub struct PlaneSimulation<T: Real, M: Model<T>, R, X> {
     layout: Layout,
     /// The decomposition and this slab's neighbours, in a distributed run.
     slab: Option<Slab>,
-    /// Stored states, row-major, `x` fastest.
-    states: Vec<M::State>,
-    /// The stored states in the `y`-frame, kept from the last step when it ended with a
-    /// `y`-sweep (and its relaxations, in that frame), for the next step, which begins
-    /// with one; `None` otherwise, and after `states_mut`.
-    frame_y: Option<Vec<M::State>>,
+    /// Stored states: in the `x`-frame (row-major, `x` fastest), and in the `y`-frame
+    /// (column-major) from a step that ended with a `y`-sweep (and its relaxations, in
+    /// that frame), for the next step, which begins with one, until `states_mut`.
+    stored: Frames<M::State>,
     time: T,
     steps: usize,
     /// The validation of `states` in the frame of the next step's first sweep, or
@@ -532,8 +605,7 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
             radii,
             layout,
             slab,
-            states: Vec::new(),
-            frame_y: None,
+            stored: Frames::of_x(Vec::new()),
             time: T::zero(),
             steps: 0,
             cache: None,
@@ -544,8 +616,8 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
             scratch: Recycled::default(),
         };
         sim.exchange_halos(&mut stored, Axis::X);
-        sim.states = stored;
-        let validated = sim.run_in_pool(|s| s.validate_in(&s.states, Axis::X, T::zero()));
+        sim.stored = Frames::of_x(stored);
+        let validated = sim.run_in_pool(|s| s.validate_in(s.x_states(), Axis::X, T::zero()));
         sim.cache = Some(sim.agree(Axis::X, validated)?);
         Ok(sim)
     }
@@ -648,8 +720,81 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
 
     /// The states of this rank's rows ([`PlaneSimulation::owned_rows`]: the whole grid
     /// unless distributed), row-major with `x` fastest.
+    ///
+    /// After a step that ended with a sweep in `y`, the first call makes them from
+    /// that step's states (a frame change of the grid, in the simulation's threads when
+    /// called from outside any rayon pool, serially when called from one of its
+    /// threads); [`PlaneSimulation::fold_rows`] reads either frame and makes nothing.
     pub fn states(&self) -> &[M::State] {
-        &self.states[self.owned_cells()]
+        &self.x_states()[self.owned_cells()]
+    }
+
+    /// The stored `x`-frame states (halos included), made current first.
+    fn x_states(&self) -> &[M::State] {
+        self.stored.x(|y, into| {
+            // A rayon thread that waits for the tasks of a parallel loop may run other
+            // tasks meanwhile, one of which could read the states again while they are
+            // being made: there the frame change runs on this thread alone.
+            let parallel = rayon::current_thread_index().is_none();
+            self.install(|| self.transform_tiles(y, Axis::Y, into, parallel));
+        })
+    }
+
+    /// For each of this rank's rows ([`PlaneSimulation::owned_rows`]), in order: `init`
+    /// updated by `f(acc, j, state)` with the states of the row's cells in order of
+    /// increasing `i` (and `j` the grid row), the rows in parallel in the simulation's
+    /// threads. Each row's result is the same, bit for bit, as a serial fold over its
+    /// cells in [`PlaneSimulation::states`], but this reads the states in the frame in
+    /// which they are held, turning each one to the `x`-frame on the fly: after a step
+    /// that ended with a sweep in `y`, the whole grid is not changed to the `x`-frame.
+    /// For diagnostics that a run evaluates every step.
+    pub fn fold_rows<A: Clone + Send + Sync>(
+        &self,
+        init: A,
+        f: impl Fn(&mut A, usize, &M::State) + Sync,
+    ) -> Vec<A> {
+        let nx = self.grid.x.cells();
+        let Layout { first, owned, rows } = &self.layout;
+        let (first, owned, rows) = (*first, owned.clone(), *rows);
+        self.install(|| match (self.stored.x.get(), self.stored.y.as_deref()) {
+            (Some(x), _) => x[nx * owned.start..nx * owned.end]
+                .par_chunks(nx)
+                // One task per row, as the simulation's own loops over lines.
+                .with_max_len(1)
+                .enumerate()
+                .map(|(r, row)| {
+                    let mut acc = init.clone();
+                    row.iter()
+                        .for_each(|s| f(&mut acc, first + owned.start + r, s));
+                    acc
+                })
+                .collect(),
+            // Column `i` of the `y`-frame holds cell `i` of every stored row: each task
+            // folds a few adjacent rows, reading their cells of each column together.
+            (None, y) => {
+                let y = y.unwrap_or_default();
+                let bands: Vec<Range<usize>> = owned
+                    .clone()
+                    .step_by(TRANSPOSE_TILE)
+                    .map(|r| r..(r + TRANSPOSE_TILE).min(owned.end))
+                    .collect();
+                let folded: Vec<Vec<A>> = bands
+                    .into_par_iter()
+                    .with_max_len(1)
+                    .map(|band| {
+                        let mut accs = vec![init.clone(); band.len()];
+                        for i in 0..nx {
+                            let cells = &y[rows * i + band.start..rows * i + band.end];
+                            for ((acc, s), r) in accs.iter_mut().zip(cells).zip(band.clone()) {
+                                f(acc, first + r, &self.model.swap_axes(s));
+                            }
+                        }
+                        accs
+                    })
+                    .collect();
+                folded.into_iter().flatten().collect()
+            }
+        })
     }
 
     /// Mutable access to the states of [`PlaneSimulation::states`]; they are validated
@@ -659,13 +804,15 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
         self.cache = None;
         self.forget_frame_y();
         let cells = self.owned_cells();
-        &mut self.states[cells]
+        let x = self.stored.x.get_mut();
+        &mut x.expect("forget_frame_y leaves the x-frame states current")[cells]
     }
 
-    /// Drops the `y`-frame copy of the stored states (which changed), keeping its
-    /// vector for a later step.
+    /// Makes the `x`-frame states current and drops the `y`-frame copy of the stored
+    /// states (which are about to change), keeping its vector for a later step.
     fn forget_frame_y(&mut self) {
-        if let Some(v) = self.frame_y.take() {
+        self.x_states();
+        if let Some(v) = self.stored.y.take() {
             self.buffers.keep_states(v);
         }
     }
@@ -692,8 +839,9 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
     /// [`PlaneSimulation::states_mut`].
     pub fn profiles(&self) -> Result<Vec<(Profile<T>, T)>> {
         let model = &self.model;
+        let states = self.x_states();
         self.run_in_pool(|s| {
-            s.states[s.owned_cells()]
+            states[s.owned_cells()]
                 .par_iter()
                 .map(|st| {
                     let local = |st: &M::State| model.local_of_state(st);
@@ -702,7 +850,7 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
                     Ok((model.profile(&x), model.profile(&y).sigma11))
                 })
                 .collect::<Result<Vec<_>, StateError>>()
-                .map_err(|_| s.first_error(&s.states, Axis::X, s.time))
+                .map_err(|_| s.first_error(states, Axis::X, s.time))
         })
     }
 
@@ -713,7 +861,7 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
     /// number of threads. In a distributed run it is collective and sums the ranks'
     /// sums in rank order (equal to the single-rank totals to round-off only).
     pub fn totals(&self) -> M::State {
-        let owned = &self.states[self.owned_cells()];
+        let owned = self.states();
         let (sum, volume) = match &self.radii {
             None => (
                 owned.iter().fold(M::State::zeros(), |acc, s| acc + *s),
@@ -767,7 +915,7 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
             )
         };
         let Some(slab) = &self.slab else {
-            return write(&self.states);
+            return write(self.x_states());
         };
         // Rank 0 writes the whole grid, gathered: the file is the single-rank one.
         let d = &slab.decomposition;
@@ -809,8 +957,7 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
         let validated = self
             .agree(first, validated)
             .map_err(|e| checkpoint::invalid_state(path, e))?;
-        self.states = restored.states;
-        self.forget_frame_y();
+        self.stored.set_x(restored.states, &mut self.buffers);
         self.time = restored.time;
         self.steps = restored.steps;
         self.cache = Some(validated);
@@ -915,14 +1062,14 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
         if self.slab.is_some() && self.on_any_rank(self.cache.is_none()) {
             self.cache = None;
             self.forget_frame_y();
-            let mut states = std::mem::take(&mut self.states);
+            let mut states = self.stored.x.take().unwrap_or_default();
             self.exchange_halos(&mut states, Axis::X);
-            self.states = states;
+            self.stored.set_x(states, &mut self.buffers);
         }
         let validated = match self.cache.take() {
             Some(v) if v.axis == first => v,
             _ => {
-                let validated = self.validate_in(&self.states, first, self.time);
+                let validated = self.validate_in(self.x_states(), first, self.time);
                 self.agree(first, validated)?
             }
         };
@@ -972,32 +1119,28 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
         // it reads are that step's in the `y`-frame, unless they changed since.
         let turned = match first {
             Axis::X => None,
-            Axis::Y => Some(self.frame_y.take().unwrap_or_else(|| {
+            Axis::Y => Some(self.stored.y.take().unwrap_or_else(|| {
                 let mut v = self.buffers.states();
-                self.transform(&self.states, Axis::X, &mut v);
+                self.transform(self.x_states(), Axis::X, &mut v);
                 v
             })),
         };
-        let input = turned.as_deref().unwrap_or(&self.states);
+        let input = turned.as_deref().unwrap_or_else(|| self.x_states());
         let result = self
             .two_sweeps(first, input, sample, (dt, t_new), (&mut out, &mut spare))
             .and_then(|()| self.relax_and_validate(&mut out, second, (dt, t_new), sample));
         self.buffers.keep_states(spare);
         match (&result, second) {
             (Ok(_), Axis::X) => {
-                let old = std::mem::replace(&mut self.states, out);
-                self.buffers.keep_states(old);
+                self.stored.set_x(out, &mut self.buffers);
                 self.buffers.keep_states(turned.unwrap_or_default());
             }
-            (Ok(_), Axis::Y) => {
-                let mut states = std::mem::take(&mut self.states);
-                self.transform(&out, Axis::Y, &mut states);
-                self.states = states;
-                self.frame_y = Some(out);
-            }
+            (Ok(_), Axis::Y) => self.stored.set_y(out, &mut self.buffers),
             (Err(_), _) => {
                 self.buffers.keep_states(out);
-                self.frame_y = turned;
+                if let Some(y) = turned {
+                    self.stored.y = Some(y);
+                }
             }
         }
         result
@@ -1017,12 +1160,12 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
         let (mut yx, mut spare) = (self.buffers.states(), self.buffers.states());
         let sample = &validated_x.sample;
         let result = (|| {
-            self.transform(&self.states, Axis::X, &mut frame_y);
+            self.transform(self.x_states(), Axis::X, &mut frame_y);
             let y = self.validate(&frame_y, Axis::Y, self.time);
             self.agree(Axis::Y, y)?;
             self.two_sweeps(
                 Axis::X,
-                &self.states,
+                self.x_states(),
                 sample,
                 (dt, t_new),
                 (&mut xy, &mut spare),
@@ -1046,8 +1189,7 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
         }
         match result {
             Ok(validated) => {
-                let old = std::mem::replace(&mut self.states, yx);
-                self.buffers.keep_states(old);
+                self.stored.set_x(yx, &mut self.buffers);
                 Ok(validated)
             }
             Err(e) => {
@@ -1285,15 +1427,32 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
     /// cell per old line, a whole old line apart: a new cache line, and on a large grid
     /// a new page, for every cell (`docs/performance.md`, change 28).
     fn transform(&self, states: &[M::State], from: Axis, out: &mut Vec<M::State>) {
+        self.transform_tiles(states, from, out, true);
+    }
+
+    /// [`PlaneSimulation::transform`], its tiles in parallel or on this thread alone.
+    fn transform_tiles(
+        &self,
+        states: &[M::State],
+        from: Axis,
+        out: &mut Vec<M::State>,
+        parallel: bool,
+    ) {
         let (lines, len) = self.lines(from);
         out.resize(states.len(), M::State::zeros());
-        out.par_chunks_mut((lines * TRANSPOSE_TILE).max(1))
+        let tile = (lines * TRANSPOSE_TILE).max(1);
+        let turn = |(k, new_lines): (usize, &mut [M::State])| {
+            transpose_tile(&self.model, states, len, k * TRANSPOSE_TILE, new_lines)
+        };
+        match parallel {
             // One task per tile ([`PlaneSimulation::sweep_lines`]).
-            .with_max_len(1)
-            .enumerate()
-            .for_each(|(tile, new_lines)| {
-                transpose_tile(&self.model, states, len, tile * TRANSPOSE_TILE, new_lines)
-            });
+            true => out
+                .par_chunks_mut(tile)
+                .with_max_len(1)
+                .enumerate()
+                .for_each(turn),
+            false => out.chunks_mut(tile).enumerate().for_each(turn),
+        }
     }
 
     /// One sweep of every line of `input` in the frame `axis` into `out` (held in that
@@ -1724,6 +1883,39 @@ mod tests {
         let (da, db) = (a.advance(1.0).unwrap(), b.advance(1.0).unwrap());
         assert_eq!(da, db);
         assert_eq!(a.states(), b.states());
+    }
+
+    /// After a step that ends with a sweep in `y`, the `x`-frame states are made only
+    /// when read, and change nothing: a simulation whose states are read after every
+    /// step (after the third from inside its own threads, where they are made on one
+    /// thread) and one read only at the end take the same steps to the bit. Between
+    /// steps, `fold_rows` folds each row's cells in order, with its grid row and the
+    /// bits of `states()`, whichever frame the states are held in.
+    #[test]
+    fn states_made_when_read_change_no_result() {
+        let muscl = Reconstruction::Muscl(crate::scheme::Limiter::VanLeer);
+        let (nx, ny) = (12, 7);
+        let mut read = copper_in_air_on((nx, ny), muscl, 2);
+        let mut unread = read.clone();
+        for step in 1..=6 {
+            for sim in [&mut read, &mut unread] {
+                sim.advance(1.0).unwrap();
+            }
+            // Steps 1, 3, 5 (0-based 0, 2, 4) end with a sweep in `y`.
+            assert_eq!(read.stored.x.get().is_none(), step % 2 == 1, "step {step}");
+            let rows = read.fold_rows(Vec::new(), |cells: &mut Vec<_>, j, s| cells.push((j, *s)));
+            let states = match step {
+                3 => read.install(|| read.states().to_vec()),
+                _ => read.states().to_vec(),
+            };
+            let expected: Vec<Vec<_>> = states
+                .chunks(nx)
+                .enumerate()
+                .map(|(j, row)| row.iter().map(|s| (j, *s)).collect())
+                .collect();
+            assert_eq!(rows, expected, "step {step}");
+        }
+        assert_eq!(read.states(), unread.states());
     }
 
     /// The line buffers that the sweeps' tasks recycle carry nothing into later sweeps:

@@ -190,7 +190,7 @@ impl<S> Buffers<S> {
 /// [`PlaneSimulation::states`] shows, and after a step that ended with a `y`-sweep those
 /// of the `y`-frame that it made. The next step begins with a `y`-sweep and reads the
 /// latter; the `x`-frame states are made from them only when something reads them
-/// (a frame change of the whole grid every other step was 1–2 % of the Taylor bar's
+/// (a frame change of the whole grid every other step was about 2 % of the Taylor bar's
 /// time at 700 × 300 cells, `docs/performance.md`, change 41). At least one of the two
 /// is current.
 #[derive(Debug)]

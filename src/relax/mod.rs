@@ -187,6 +187,7 @@ mod tests {
     use crate::eos::HydroEos;
     use crate::model::{Euler, SolidFluid, TwoFluid, varied_states};
     use crate::scheme::isa::widest;
+    use crate::shear::ShearEnergy;
     use crate::{Solid, presets};
     use nalgebra::SVector;
 
@@ -301,6 +302,99 @@ mod tests {
             .filter(|&&i| relaxed[i][7] == 0.0 && states[i][7] != 0.0);
         let moved = good.iter().filter(|&&i| relaxed[i][5] != states[i][5]);
         assert!(reset.count() > 20 && moved.count() > 60);
+    }
+
+    /// The batched plastic relaxation's test of the cells inside the yield surface
+    /// (`plastic::surely_elastic`) never passes a cell that `relax` moves: on copper cells
+    /// sheared to within `1e-14`..`1e-3` of the yield surface on either side (rotated,
+    /// compressed and stretched cobases), the bits are those of `relax` cell by cell, for
+    /// each variant; the cells beyond the surface by `1e-12` or more are relaxed, the
+    /// ones inside by as much are not.
+    #[test]
+    fn batched_plastic_relaxation_gives_the_scalar_bits_at_the_yield_surface() {
+        let cu: Solid = presets::copper(presets::COPPER_YIELD_TAYLOR_BAR).unwrap();
+        let model = SolidFluid::new(cu, presets::air());
+        let rho0 = cu.reference_density();
+        let eos = *cu.eos();
+        // A cobasis `j R(phi) [[1, gamma], [0, 1]] R(theta)`, `C3 = j`.
+        let cobasis = |j: f64, gamma: f64, phi: f64, theta: f64| {
+            let (c, s) = (phi.cos(), phi.sin());
+            let (ct, st) = (theta.cos(), theta.sin());
+            let m = [[c, gamma * c - s], [s, gamma * s + c]];
+            let e = [
+                [m[0][0] * ct - m[0][1] * st, m[0][0] * st + m[0][1] * ct],
+                [m[1][0] * ct - m[1][1] * st, m[1][0] * st + m[1][1] * ct],
+            ];
+            [j * e[0][0], j * e[1][0], j * e[0][1], j * e[1][1], j]
+        };
+        let state = |e: [f64; 5], alpha: f64| {
+            let rho_s = rho0 / (e[0] * e[3] - e[2] * e[1]).abs() / e[4].abs();
+            let p = 1e9;
+            let g = SolidFluid::<f64>::finger_of_state(&SVector::from([
+                0.0, 0.0, 0.0, 0.0, 0.0, 0.0, e[0], e[1], e[2], e[3], e[4], 0.0, 0.0,
+            ]));
+            let shear = cu.shear().plane_specific_energy(&g);
+            let m = alpha * rho_s;
+            let mg = (1.0 - alpha) * 1.2;
+            let es = m * (eos.internal_energy(rho_s, p) + shear);
+            let eg = mg * presets::air().eos().internal_energy(1.2, p);
+            SVector::from([
+                m,
+                mg,
+                0.0,
+                0.0,
+                es + eg,
+                alpha,
+                e[0],
+                e[1],
+                e[2],
+                e[3],
+                e[4],
+                es,
+                eg,
+            ])
+        };
+        let plastic = PlasticRelaxation::instantaneous();
+        let moved = |s: &SVector<f64, 13>| {
+            let mut r = *s;
+            plastic.relax(&model, &mut r, 1e-9).unwrap();
+            r != *s
+        };
+        let mut states = Vec::new();
+        let mut expected = Vec::new();
+        for (n, j) in [0.8, 1.0, 1.1].into_iter().enumerate() {
+            let (phi, theta) = (0.3 + n as f64, -0.7 * n as f64);
+            let at = |gamma: f64| state(cobasis(j, gamma, phi, theta), 1.0 - 1e-4);
+            // The shear at which `relax` starts to move the cell, by bisection.
+            let (mut lo, mut hi) = (0.0, 0.1);
+            for _ in 0..200 {
+                let mid = 0.5 * (lo + hi);
+                if moved(&at(mid)) { hi = mid } else { lo = mid }
+            }
+            for delta in [1e-3, 1e-6, 1e-9, 1e-12, 1e-14, 0.0] {
+                for sign in [-1.0, 1.0] {
+                    let gamma = hi * (1.0 + sign * delta);
+                    states.push(at(gamma));
+                    expected.push((delta >= 1e-12).then_some(sign > 0.0));
+                }
+            }
+        }
+        for (s, e) in states.iter().zip(&expected) {
+            if let Some(beyond) = e {
+                assert_eq!(moved(s), *beyond);
+            }
+        }
+        // More cells than a block, in an order that is not theirs.
+        let all: Vec<_> = (0..4).flat_map(|_| states.iter().copied()).collect();
+        let at: Vec<usize> = (0..all.len()).rev().collect();
+        let small_strain = PlasticRelaxation::new(PlasticVariant::SmallStrain { tau0: 1e-12 });
+        let ode = PlasticRelaxation::new(PlasticVariant::Ode {
+            tau0: 1e-12,
+            exponent: 1.0,
+        });
+        check_batched(&plastic, &model, &all, &at, false);
+        check_batched(&small_strain.unwrap(), &model, &all, &at, false);
+        check_batched(&ode.unwrap(), &model, &all, &at, false);
     }
 
     /// The batched pressure relaxation of the two-fluid model gives the bits and the

@@ -2,11 +2,14 @@
 //! §3.4, §5.3; model spec §5).
 
 use super::Relaxation;
+use crate::blocks::in_blocks;
 use crate::eos::HydroEos;
 use crate::error::check_param;
 use crate::model::{Model, SolidFluid};
+use crate::real::{inverse_cube_root_of_normal, is_positive_normal};
 use crate::shear::ShearEnergy;
 use crate::{Real, Result, StateError};
+use nalgebra::SVector;
 
 /// How fast the deviator relaxes to the yield surface (spec §5.2, §5.6).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -364,10 +367,98 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> Relaxation<T, SolidFluid<T, E, 
         Ok(())
     }
 
+    /// The cells with solid in the operator's range first (a scalar test: the residual
+    /// cells, most of an impact scene, are left at once as by `relax`), then among them
+    /// the ones surely inside the yield surface by a vectorized test without the SVD, in
+    /// blocks of cells; `relax` takes the rest. A cell inside the yield surface is left
+    /// untouched by `relax`, so the bits are those of `relax` (`docs/performance.md`,
+    /// change 42).
+    #[inline(always)]
+    fn relax_at(
+        &self,
+        model: &SolidFluid<T, E, S>,
+        states: &mut [SVector<T, 13>],
+        at: &[usize],
+        dt: T,
+    ) -> std::result::Result<(), (usize, StateError)> {
+        let Some(sigma_y) = model.solid().yield_strength() else {
+            return Ok(());
+        };
+        let solid: Vec<usize> = at
+            .iter()
+            .copied()
+            .filter(|&i| states[i][5] >= self.alpha_min && states[i][5] > T::zero())
+            .collect();
+        let shear = model.solid().shear();
+        let mu_over_rho0 = shear.shear_modulus() / shear.reference_density();
+        let yield_norm = (T::lit(2.0 / 3.0) * sigma_y * sigma_y).sqrt();
+        in_blocks(
+            &solid,
+            states,
+            #[inline(always)]
+            |states, i| {
+                let s = &states[i];
+                [s[0], s[5], s[6], s[7], s[8], s[9], s[10]]
+            },
+            #[inline(always)]
+            |inputs| ([], surely_elastic(inputs, mu_over_rho0, yield_norm)),
+            #[inline(always)]
+            |states, i, outcome| match outcome {
+                Some([]) => Ok(()),
+                None => self.relax(model, &mut states[i], dt).map_err(|e| (i, e)),
+            },
+        )
+    }
+
     /// Only the instantaneous projection onto the yield surface is independent of `dt`.
     fn independent_of_dt(&self) -> bool {
         matches!(self.variant, PlasticVariant::Instantaneous)
     }
+}
+
+/// Whether a cell with solid is surely inside the yield surface, without branches (for
+/// [`in_blocks`]): `inputs` are `alpha_s rho_s, alpha_s, A1, B1, A2, B2, C3`,
+/// `mu_over_rho0 = mu/rho_s0`, `yield_norm = sqrt(2/3) sigma_Y`.
+///
+/// `S:S` here comes without the SVD: `G = E E^T` has the eigenvalues `lambda_a^2` of
+/// [`PlasticRelaxation`], so with `Gbar = G (det G)^(-1/3)` and `W = Gbar^2 - Gbar`,
+/// `S = -mu r dev W` and `S:S = (mu r)^2 |dev W|^2` (the plane entries of `W` as in the
+/// quadratic shear energy's closed form). Near the yield surface `Gbar` is within a few
+/// per cent of a rotation of `I`, and both this and the SVD path compute `t = |dev W|`
+/// (a strain) to an absolute error of a few hundred `eps M^2` at most, `M = 1 + |Gbar|`
+/// (entrywise sum); the test asks for a margin of `1e-10 M^2` (about 4.5e5 `eps M^2`)
+/// below `sqrt(2/3) sigma_Y / (mu r)`, so a cell it passes is one `relax` leaves. A
+/// non-finite value or a `det G` that is not a positive normal number fails it.
+#[inline(always)]
+fn surely_elastic<T: Real>(
+    [mass, alpha, a1, b1, a2, b2, c3]: [T; 7],
+    mu_over_rho0: T,
+    yield_norm: T,
+) -> bool {
+    let (one, third) = (T::one(), T::lit(1.0 / 3.0));
+    let (g11, g12, g22, g33) = (
+        a1 * a1 + a2 * a2,
+        a1 * b1 + a2 * b2,
+        b1 * b1 + b2 * b2,
+        c3 * c3,
+    );
+    let det = a1 * b2 - a2 * b1;
+    let x = det * det * g33;
+    let k = inverse_cube_root_of_normal(x);
+    let (a, b, c, d) = (g11 * k, g12 * k, g22 * k, g33 * k);
+    let (w11, w12, w22, w33) = (
+        a * a + b * b - a,
+        b * (a + c) - b,
+        b * b + c * c - c,
+        d * d - d,
+    );
+    let mean = (w11 + w22 + w33) * third;
+    let (d11, d22, d33) = (w11 - mean, w22 - mean, w33 - mean);
+    let strain = (d11 * d11 + d22 * d22 + d33 * d33 + T::lit(2.0) * w12 * w12).sqrt();
+    let size = one + a.abs() + b.abs() + c.abs() + d.abs();
+    let margin = T::lit(1e-10) * size * size;
+    let mu_r = mu_over_rho0 * (mass / alpha);
+    is_positive_normal(x) & ((strain + margin) * mu_r <= yield_norm)
 }
 
 /// Integrates `db_a/dt = (2a/tau) b_a S_a(b)`, `2 a mu r = 1`,

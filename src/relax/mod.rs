@@ -307,7 +307,8 @@ mod tests {
     /// The batched plastic relaxation's test of the cells inside the yield surface
     /// (`plastic::surely_elastic`) never passes a cell that `relax` moves: on copper cells
     /// sheared to within `1e-14`..`1e-3` of the yield surface on either side (rotated,
-    /// compressed and stretched cobases), the bits are those of `relax` cell by cell, for
+    /// compressed and stretched cobases, and with the solid mass negated, an inadmissible
+    /// state that `relax` still acts on), the bits are those of `relax` cell by cell, for
     /// each variant; the cells beyond the surface by `1e-12` or more are relaxed, the
     /// ones inside by as much are not.
     #[test]
@@ -379,6 +380,17 @@ mod tests {
                 }
             }
         }
+        // An inadmissible negative solid mass: `relax` decides on `(mu r)^2 S:S` alike.
+        let negated: Vec<_> = states
+            .iter()
+            .map(|s| {
+                let mut s = *s;
+                s[0] = -s[0];
+                s
+            })
+            .collect();
+        states.extend(negated);
+        expected.extend(expected.clone());
         for (s, e) in states.iter().zip(&expected) {
             if let Some(beyond) = e {
                 assert_eq!(moved(s), *beyond);

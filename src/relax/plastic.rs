@@ -427,7 +427,7 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> Relaxation<T, SolidFluid<T, E, 
 /// per cent of a rotation of `I`, and both this and the SVD path compute `t = |dev W|`
 /// (a strain) to an absolute error of a few hundred `eps M^2` at most, `M = 1 + |Gbar|`
 /// (entrywise sum); the test asks for a margin of `1e-10 M^2` (about 4.5e5 `eps M^2`)
-/// below `sqrt(2/3) sigma_Y / (mu r)`, so a cell it passes is one `relax` leaves. A
+/// below `sqrt(2/3) sigma_Y / |mu r|`, so a cell it passes is one `relax` leaves. A
 /// non-finite value or a `det G` that is not a positive normal number fails it.
 #[inline(always)]
 fn surely_elastic<T: Real>(
@@ -457,7 +457,9 @@ fn surely_elastic<T: Real>(
     let strain = (d11 * d11 + d22 * d22 + d33 * d33 + T::lit(2.0) * w12 * w12).sqrt();
     let size = one + a.abs() + b.abs() + c.abs() + d.abs();
     let margin = T::lit(1e-10) * size * size;
-    let mu_r = mu_over_rho0 * (mass / alpha);
+    // `relax` compares `mu_r^2 S:S`, so the sign of `mu_r` (negative for a negative
+    // mass) does not matter there either.
+    let mu_r = (mu_over_rho0 * (mass / alpha)).abs();
     is_positive_normal(x) & ((strain + margin) * mu_r <= yield_norm)
 }
 

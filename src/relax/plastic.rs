@@ -7,7 +7,7 @@ use crate::eos::HydroEos;
 use crate::error::check_param;
 use crate::model::{Model, SolidFluid};
 use crate::real::{inverse_cube_root_of_normal, is_positive_normal};
-use crate::shear::ShearEnergy;
+use crate::shear::{PlaneFinger, QuadraticShear, ShearEnergy};
 use crate::{Real, Result, StateError};
 use nalgebra::SVector;
 
@@ -390,7 +390,7 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> Relaxation<T, SolidFluid<T, E, 
             .filter(|&i| states[i][5] >= self.alpha_min && states[i][5] > T::zero())
             .collect();
         let shear = model.solid().shear();
-        let mu_over_rho0 = shear.shear_modulus() / shear.reference_density();
+        let quadratic = QuadraticShear::of(shear.shear_modulus(), shear.reference_density());
         let yield_norm = (T::lit(2.0 / 3.0) * sigma_y * sigma_y).sqrt();
         in_blocks(
             &solid,
@@ -401,7 +401,7 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> Relaxation<T, SolidFluid<T, E, 
                 [s[0], s[5], s[6], s[7], s[8], s[9], s[10]]
             },
             #[inline(always)]
-            |inputs| ([], surely_elastic(inputs, mu_over_rho0, yield_norm)),
+            |inputs| ([], surely_elastic(inputs, &quadratic, yield_norm)),
             #[inline(always)]
             |states, i, outcome| match outcome {
                 Some([]) => Ok(()),
@@ -417,50 +417,37 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> Relaxation<T, SolidFluid<T, E, 
 }
 
 /// Whether a cell with solid is surely inside the yield surface, without branches (for
-/// [`in_blocks`]): `inputs` are `alpha_s rho_s, alpha_s, A1, B1, A2, B2, C3`,
-/// `mu_over_rho0 = mu/rho_s0`, `yield_norm = sqrt(2/3) sigma_Y`.
+/// [`in_blocks`]): `inputs` are `alpha_s rho_s, alpha_s, A1, B1, A2, B2, C3`; `quadratic`
+/// is the paper's energy (13) with the solid's constants, whose deviator is the
+/// principal deviator that `relax` tests; `yield_norm = sqrt(2/3) sigma_Y`.
 ///
-/// `S:S` here comes without the SVD: `G = E E^T` has the eigenvalues `lambda_a^2` of
-/// [`PlasticRelaxation`], so with `Gbar = G (det G)^(-1/3)` and `W = Gbar^2 - Gbar`,
-/// `S = -mu r dev W` and `S:S = (mu r)^2 |dev W|^2` (the plane entries of `W` as in the
-/// quadratic shear energy's closed form). Near the yield surface `Gbar` is within a few
-/// per cent of a rotation of `I`, and both this and the SVD path compute `t = |dev W|`
-/// (a strain) to an absolute error of a few hundred `eps M^2` at most, `M = 1 + |Gbar|`
-/// (entrywise sum); the test asks for a margin of `1e-10 M^2` (about 4.5e5 `eps M^2`)
-/// below `sqrt(2/3) sigma_Y / |mu r|`, so a cell it passes is one `relax` leaves. A
-/// non-finite value or a `det G` that is not a positive normal number fails it.
+/// `S:S` here comes without the SVD, from the closed form of the energy's plane
+/// deviator: `G = E E^T` has the eigenvalues `lambda_a^2` of [`PlasticRelaxation`], so
+/// `S = -mu r dev(Gbar^2 - Gbar)` has the principal values of `relax`. Near the yield
+/// surface `Gbar` is within a few per cent of a rotation of `I`, and both this and the
+/// SVD path compute `|S|/|mu r|` (a strain) to an absolute error of a few hundred
+/// `eps M^2` at most, `M = 1 + |Gbar|` (entrywise sum); the test asks for a margin of
+/// `1e-10 M^2 |mu r|` (about 4.5e5 `eps M^2` in strain) below `sqrt(2/3) sigma_Y`, so a
+/// cell it passes is one `relax` leaves. `relax` compares `(mu r)^2 S:S`, so the sign
+/// of `mu r` (negative for a negative mass) does not matter in either. A non-finite
+/// value or a `det G` that is not a positive normal number fails the test.
 #[inline(always)]
 fn surely_elastic<T: Real>(
     [mass, alpha, a1, b1, a2, b2, c3]: [T; 7],
-    mu_over_rho0: T,
+    quadratic: &QuadraticShear<T>,
     yield_norm: T,
 ) -> bool {
-    let (one, third) = (T::one(), T::lit(1.0 / 3.0));
-    let (g11, g12, g22, g33) = (
-        a1 * a1 + a2 * a2,
-        a1 * b1 + a2 * b2,
-        b1 * b1 + b2 * b2,
-        c3 * c3,
-    );
-    let det = a1 * b2 - a2 * b1;
-    let x = det * det * g33;
-    let k = inverse_cube_root_of_normal(x);
-    let (a, b, c, d) = (g11 * k, g12 * k, g22 * k, g33 * k);
-    let (w11, w12, w22, w33) = (
-        a * a + b * b - a,
-        b * (a + c) - b,
-        b * b + c * c - c,
-        d * d - d,
-    );
-    let mean = (w11 + w22 + w33) * third;
-    let (d11, d22, d33) = (w11 - mean, w22 - mean, w33 - mean);
-    let strain = (d11 * d11 + d22 * d22 + d33 * d33 + T::lit(2.0) * w12 * w12).sqrt();
-    let size = one + a.abs() + b.abs() + c.abs() + d.abs();
-    let margin = T::lit(1e-10) * size * size;
-    // `relax` compares `mu_r^2 S:S`, so the sign of `mu_r` (negative for a negative
-    // mass) does not matter there either.
-    let mu_r = (mu_over_rho0 * (mass / alpha)).abs();
-    is_positive_normal(x) & ((strain + margin) * mu_r <= yield_norm)
+    let g = PlaneFinger::of_cobasis(a1, a2, b1, b2, c3);
+    let k = inverse_cube_root_of_normal(g.det());
+    let rho = mass / alpha;
+    let (_, s) = quadratic.plane_closed_form(rho, &g, k);
+    let stress =
+        (s.s11 * s.s11 + s.s22 * s.s22 + s.s33 * s.s33 + T::lit(2.0) * s.s12 * s.s12).sqrt();
+    let (g11, g12, g22, g33) = g.entries();
+    let size = T::one() + (g11.abs() + g12.abs() + g22.abs() + g33.abs()) * k;
+    let mu_r = (quadratic.shear_modulus() / quadratic.reference_density() * rho).abs();
+    let margin = T::lit(1e-10) * size * size * mu_r;
+    is_positive_normal(g.det()) & (stress + margin <= yield_norm)
 }
 
 /// Integrates `db_a/dt = (2a/tau) b_a S_a(b)`, `2 a mu r = 1`,

@@ -42,7 +42,9 @@ impl<T: Real> QuadraticShear<T> {
         Ok(Self::of(mu, rho0))
     }
 
-    fn of(mu: T, rho0: T) -> Self {
+    /// [`QuadraticShear::new`] without its checks, for constants taken from a valid
+    /// energy (the plastic relaxation's yield test, whose deviator is this energy's).
+    pub(crate) fn of(mu: T, rho0: T) -> Self {
         QuadraticShear {
             mu,
             rho0,
@@ -179,7 +181,12 @@ impl<T: Real> QuadraticShear<T> {
     /// The closed form of [`ShearEnergy::plane_energy_and_stress`], given
     /// `k = (det G)^(-1/3)`.
     #[inline(always)]
-    fn plane_closed_form(&self, rho: T, g: &PlaneFinger<T>, k: T) -> (T, PlaneDeviator<T>) {
+    pub(crate) fn plane_closed_form(
+        &self,
+        rho: T,
+        g: &PlaneFinger<T>,
+        k: T,
+    ) -> (T, PlaneDeviator<T>) {
         let (g11, g12, g22, g33) = g.entries();
         let [a, b, c, d] = [g11 * k, g12 * k, g22 * k, g33 * k];
         let one = T::one();

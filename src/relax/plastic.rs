@@ -391,7 +391,7 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> Relaxation<T, SolidFluid<T, E, 
             .collect();
         let shear = model.solid().shear();
         let (mu, rho0) = (shear.shear_modulus(), shear.reference_density());
-        let (quadratic, mu_over_rho0) = (QuadraticShear::of(mu, rho0), mu / rho0);
+        let quadratic = QuadraticShear::of(mu, rho0);
         let yield_norm = (T::lit(2.0 / 3.0) * sigma_y * sigma_y).sqrt();
         in_blocks(
             &solid,
@@ -402,12 +402,7 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> Relaxation<T, SolidFluid<T, E, 
                 [s[0], s[5], s[6], s[7], s[8], s[9], s[10]]
             },
             #[inline(always)]
-            |inputs| {
-                (
-                    [],
-                    surely_elastic(inputs, (&quadratic, mu_over_rho0), yield_norm),
-                )
-            },
+            |inputs| ([], surely_elastic(inputs, &quadratic, yield_norm)),
             #[inline(always)]
             |states, i, outcome| match outcome {
                 Some([]) => Ok(()),
@@ -425,8 +420,7 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> Relaxation<T, SolidFluid<T, E, 
 /// Whether a cell with solid is surely inside the yield surface, without branches (for
 /// [`in_blocks`]): `inputs` are `alpha_s rho_s, alpha_s, A1, B1, A2, B2, C3`; `quadratic`
 /// is the paper's energy (13) with the solid's constants `mu`, `rho_s0`, whose deviator is
-/// the principal deviator that `relax` tests, and `mu/rho_s0`; `yield_norm = sqrt(2/3)
-/// sigma_Y`.
+/// the principal deviator that `relax` tests; `yield_norm = sqrt(2/3) sigma_Y`.
 ///
 /// `S:S` here comes without the SVD, from the closed form of the energy's plane
 /// deviator: `G = E E^T` has the eigenvalues `lambda_a^2` of [`PlasticRelaxation`], so
@@ -441,7 +435,7 @@ impl<T: Real, E: HydroEos<T>, S: ShearEnergy<T>> Relaxation<T, SolidFluid<T, E, 
 #[inline(always)]
 fn surely_elastic<T: Real>(
     [mass, alpha, a1, b1, a2, b2, c3]: [T; 7],
-    (quadratic, mu_over_rho0): (&QuadraticShear<T>, T),
+    quadratic: &QuadraticShear<T>,
     yield_norm: T,
 ) -> bool {
     let g = PlaneFinger::of_cobasis(a1, a2, b1, b2, c3);
@@ -452,7 +446,7 @@ fn surely_elastic<T: Real>(
         (s.s11 * s.s11 + s.s22 * s.s22 + s.s33 * s.s33 + T::lit(2.0) * s.s12 * s.s12).sqrt();
     let (g11, g12, g22, g33) = g.entries();
     let size = T::one() + (g11.abs() + g12.abs() + g22.abs() + g33.abs()) * k;
-    let mu_r = (mu_over_rho0 * rho).abs();
+    let mu_r = (quadratic.mu_over_rho0() * rho).abs();
     let margin = T::lit(1e-10) * size * size * mu_r;
     is_positive_normal(g.det()) & (stress + margin <= yield_norm)
 }

@@ -52,6 +52,12 @@ impl<T: Real> QuadraticShear<T> {
         }
     }
 
+    /// `mu/rho0`, the scale of the energy and of the stress.
+    #[inline(always)]
+    pub(crate) fn mu_over_rho0(&self) -> T {
+        self.mu_over_rho0
+    }
+
     /// `mu/(4 rho0)`, the factor of the energy (bit for bit `mu/(4 rho0)`: the factor
     /// 1/4 is exact).
     #[inline]

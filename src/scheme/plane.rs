@@ -353,6 +353,11 @@ struct Validated<T, L> {
 /// scratch of [`every_cell`].
 type LineScratch<T> = (Vec<(T, T)>, Vec<usize>, Vec<bool>);
 
+/// What the relaxations and the validation of one line tell
+/// ([`PlaneSimulation::relax_line`]): its failed cells (in order) and the largest speeds
+/// of the others, or the first cell whose relaxation failed, as `(line, cell, error)`.
+type LineOutcome<T> = std::result::Result<(Vec<usize>, (T, T)), Box<(usize, usize, StateError)>>;
+
 /// The failed cells (in order) and the largest speeds of the lines of a conversion, in
 /// line order.
 fn merge<T: Real>(lines: impl IntoIterator<Item = (Vec<usize>, (T, T))>) -> (Vec<usize>, (T, T)) {
@@ -1127,8 +1132,15 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
         };
         let input = turned.as_deref().unwrap_or_else(|| self.x_states());
         let result = self
-            .two_sweeps(first, input, sample, (dt, t_new), (&mut out, &mut spare))
-            .and_then(|()| self.relax_and_validate(&mut out, second, (dt, t_new), sample));
+            .two_sweeps(
+                first,
+                input,
+                sample,
+                (dt, t_new),
+                (&mut out, &mut spare),
+                true,
+            )
+            .and_then(|lines| self.validated(&out, second, t_new, sample, lines));
         self.buffers.keep_states(spare);
         match (&result, second) {
             (Ok(_), Axis::X) => {
@@ -1169,6 +1181,7 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
                 sample,
                 (dt, t_new),
                 (&mut xy, &mut spare),
+                false,
             )?;
             self.two_sweeps(
                 Axis::Y,
@@ -1176,6 +1189,7 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
                 sample,
                 (dt, t_new),
                 (&mut yx, &mut spare),
+                false,
             )?;
             self.transform(&xy, Axis::Y, &mut frame_y);
             let half = T::lit(0.5);
@@ -1201,8 +1215,11 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
 
     /// Sweeps in the frame `first` then in the other one, from `input` (held in frame
     /// `first`, validated; `sample`: any valid local state); `out` receives the result
-    /// in the other frame, not yet relaxed; `swept` is scratch. The step is `dt`, ending
-    /// at `t_new`.
+    /// in the other frame; `swept` is scratch. The step is `dt`, ending at `t_new`. With
+    /// `relax_lines`, the second sweep relaxes and validates each of its lines right
+    /// after sweeping it ([`PlaneSimulation::relax_line`]), and the lines' outcomes are
+    /// returned, in order, for [`PlaneSimulation::validated`]; without, `out` is not yet
+    /// relaxed and none are returned.
     fn two_sweeps(
         &self,
         first: Axis,
@@ -1210,13 +1227,14 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
         sample: &M::Local,
         (dt, t_new): (T, T),
         (out, swept): SweepBuffers<'_, M::State>,
-    ) -> Result<()> {
+        relax_lines: bool,
+    ) -> Result<Vec<LineOutcome<T>>> {
         let second = first.other();
         // `sweep_lines` overwrites every cell of its output, so the buffers are only
         // sized (once: they are kept from step to step), never copied into.
         swept.resize(input.len(), M::State::zeros());
         out.resize(input.len(), M::State::zeros());
-        let unconverted = self.sweep_lines(first, (input, first), sample, swept, dt);
+        let (unconverted, _) = self.sweep_lines(first, (input, first), sample, swept, dt, false);
         debug_assert!(
             unconverted.is_empty(),
             "a validated state failed to convert"
@@ -1225,7 +1243,9 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
         // frame, and writes `out`. Its conversions of its lines validate that result:
         // the cells that fail are repaired, in the second frame, and the lines swept
         // again (on every rank, if any rank repaired a cell: the sweep exchanges halos).
-        let failed = self.sweep_lines(second, (swept, first), sample, out, dt);
+        // The first try's relaxed lines then go with it.
+        let (failed, mut lines) =
+            self.sweep_lines(second, (swept, first), sample, out, dt, relax_lines);
         let repaired = !failed.is_empty();
         let mut turned = Vec::new();
         let mid = match repaired {
@@ -1241,9 +1261,11 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
                 true => (&turned[..], second),
                 false => (&swept[..], first),
             };
-            self.sweep_lines(second, again, sample, out, dt);
+            lines = self
+                .sweep_lines(second, again, sample, out, dt, relax_lines)
+                .1;
         }
-        Ok(())
+        Ok(lines)
     }
 
     /// Whether `flag` holds on this rank or on any other of a distributed run.
@@ -1263,8 +1285,10 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
 
     /// The relaxations with `dt` (the step ending at `t_new`) on every cell of `states`
     /// (held in frame `axis`), then their validation (`sample`: any valid local state,
-    /// for the sweeps that follow), each line validated right after its relaxation,
-    /// while it is in the caches ([`PlaneSimulation::validate_line`]).
+    /// for the sweeps that follow), line by line ([`PlaneSimulation::relax_line`]).
+    /// The alternating step does the same inside its second sweep, each line right
+    /// after it is swept; this pass is the averaged step's, whose relaxations follow
+    /// the mean of two results.
     ///
     /// Every cell is relaxed, changed or not. The 1D driver remembers each cell's last
     /// relaxation ([`super::memo`]); in 2D, where that memo is two grid-sized arrays of
@@ -1286,14 +1310,43 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
             .enumerate()
             .map_init(
                 || self.scratch.take(),
-                |taken, (k, line)| {
-                    let scratch = taken.get();
-                    relax(&num, line, dt, &mut scratch.1)
-                        .map(|()| self.validate_line(line, k * len, scratch))
-                        .map_err(|(c, e)| Box::new((k, c, e)))
-                },
+                |taken, (k, line)| self.relax_line(&num, (k, line), 0..len, dt, taken.get()),
             )
             .collect();
+        self.validated(states, axis, t_new, sample, lines)
+    }
+
+    /// The relaxations with `dt` of the cells `part` of line `k`, then their validation
+    /// while they are in the caches ([`PlaneSimulation::validate_line`]): the failed
+    /// cells (of the frame) and the largest speeds of the others, or the first cell
+    /// whose relaxation fails, as `(k, cell of the line, error)`.
+    fn relax_line(
+        &self,
+        num: &Numerics<'_, M, R, X>,
+        (k, line): (usize, &mut [M::State]),
+        part: Range<usize>,
+        dt: T,
+        scratch: &mut LineScratch<T>,
+    ) -> LineOutcome<T> {
+        let first = k * line.len() + part.start;
+        let line = &mut line[part.clone()];
+        relax(num, line, dt, &mut scratch.1)
+            .map(|()| self.validate_line(line, first, scratch))
+            .map_err(|(c, e)| Box::new((k, part.start + c, e)))
+    }
+
+    /// The validation of the relaxed `states` (held in frame `axis`) from the outcomes
+    /// of their lines' relaxations, in line order ([`PlaneSimulation::relax_line`]), or
+    /// the first failure (the step ends at `t_new`; `sample`: any valid local state).
+    /// Collective.
+    fn validated(
+        &self,
+        states: &[M::State],
+        axis: Axis,
+        t_new: T,
+        sample: &M::Local,
+        lines: Vec<LineOutcome<T>>,
+    ) -> Result<Validated<T, M::Local>> {
         let failure = lines
             .iter()
             .filter_map(|line| line.as_ref().err())
@@ -1462,7 +1515,11 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
     /// thread, which its sweeps read while it is in the caches (a frame change of the
     /// whole grid first wrote every cell to memory and read it back,
     /// `docs/performance.md`, change 33). Returns the cells of the frame `axis` that do
-    /// not convert to local states, in order (their lines' results are meaningless).
+    /// not convert to local states, in order (their lines' results are meaningless),
+    /// and with `relax_lines` the outcomes of each line's relaxations and validation,
+    /// run right after its sweep while the line is in the caches
+    /// ([`PlaneSimulation::relax_line`]; a separate pass read and wrote every cell of
+    /// the grid once more, `docs/performance.md`, change 43), in line order.
     ///
     /// Each line (or tile) is a task of its own (`with_max_len(1)`), as in every
     /// parallel loop over lines of the step: rayon's adaptive splitting made pieces of
@@ -1478,7 +1535,8 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
         sample: &M::Local,
         out: &mut [M::State],
         dt: T,
-    ) -> Vec<usize> {
+        relax_lines: bool,
+    ) -> (Vec<usize>, Vec<LineOutcome<T>>) {
         let (_, len) = self.lines(axis);
         let (dx, boundaries) = match axis {
             Axis::X => (self.grid.x.dx(), self.boundaries.x),
@@ -1491,17 +1549,25 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
             Axis::Y => self.radii.as_deref(),
         };
         let interior = LineLocals::Converted { filler: sample };
+        // The radial lines of a slab of a distributed run end in halo cells, which the
+        // neighbours' rows replace below: only their owned part is relaxed and
+        // validated, the neighbours do the rest, and the halo cells they send are
+        // relaxed already.
+        let relaxed = match (axis, &self.slab) {
+            (Axis::Y, Some(_)) => self.layout.owned.clone(),
+            _ => 0..len,
+        };
         let tile = match held == axis {
             true => 1,
             false => GATHER_TILE,
         };
-        let unconverted = out
+        let tiles: Vec<_> = out
             .par_chunks_mut(tile * len)
             .with_max_len(1)
             .enumerate()
             .map_init(
-                || self.sweeps.take(),
-                |taken, (t, o)| {
+                || (self.sweeps.take(), self.scratch.take()),
+                |(taken, scratch), (t, o)| {
                     let (line, gathered) = taken.get();
                     let first = t * tile;
                     if held != axis {
@@ -1509,6 +1575,7 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
                         transpose_tile(&self.model, input, input.len() / len, first, gathered);
                     }
                     let mut unconverted = Vec::new();
+                    let mut outcomes = Vec::new();
                     for (j, o) in o.chunks_mut(len).enumerate() {
                         let k = first + j;
                         let s = match held == axis {
@@ -1522,19 +1589,32 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
                             axisymmetric::add_sources(&self.model, o, l, flux, r, dt);
                         }
                         unconverted.extend(line.unconverted().map(|c| k * len + c));
+                        if relax_lines {
+                            outcomes.push(self.relax_line(
+                                &num,
+                                (k, o),
+                                relaxed.clone(),
+                                dt,
+                                scratch.get(),
+                            ));
+                        }
                     }
-                    unconverted
+                    (unconverted, outcomes)
                 },
             )
-            .flatten_iter()
             .collect();
+        let (mut unconverted, mut outcomes) = (Vec::new(), Vec::new());
+        for (u, o) in tiles {
+            unconverted.extend(u);
+            outcomes.extend(o);
+        }
         // The ends of the radial lines of a slab are halo cells of wrong states now: the
         // neighbours' own rows replace them. (An `x`-sweep computes the halo rows as
         // their owners do: its lines are whole rows.)
         if axis == Axis::Y {
             self.exchange_halos(out, axis);
         }
-        unconverted
+        (unconverted, outcomes)
     }
 
     /// Repairs the cells `failed` (in order) of the states after the first sweep (held

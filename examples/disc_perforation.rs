@@ -31,11 +31,9 @@ use solidfluid::geometry::{Shape, coverage};
 use solidfluid::model::{GhostFluid, SolidFluid, Wall};
 use solidfluid::output::PvdSeries;
 use solidfluid::plot::{ColourScale, FieldMap, MapOptions, field_map_png};
-use solidfluid::relax::{ImpactRelaxations, impact_relaxations};
-use solidfluid::riemann::Hllc;
 use solidfluid::scheme::{
-    Boundary, Geometry, Grid, Grid2, Limiter, PlaneBoundaries, PlaneSettings, PlaneSimulation,
-    Reconstruction, Splitting, TimeStepping,
+    Boundary, Geometry, Grid, Grid2, Limiter, PlaneBoundaries, PlaneSettings, Reconstruction,
+    Splitting, TimeStepping,
 };
 use solidfluid::{Fluid, Result, Solid, presets};
 
@@ -48,7 +46,7 @@ mod fields;
 #[path = "common/outputs.rs"]
 mod outputs;
 use args::{Flags, unknown};
-use copper_air::cell;
+use copper_air::{Scene, Sim, cell};
 use fields::write_fields;
 use outputs::run_to_outputs;
 
@@ -91,9 +89,6 @@ fn options() -> Result<Options> {
     Ok(o)
 }
 
-type Relax = ImpactRelaxations<f64>;
-type Sim = PlaneSimulation<f64, SolidFluid, Hllc, Relax>;
-
 fn simulation(o: &Options) -> Result<Sim> {
     let cu: Solid = presets::copper(presets::COPPER_YIELD_IMPACT)?;
     let air: Fluid = presets::air();
@@ -111,7 +106,6 @@ fn simulation(o: &Options) -> Result<Sim> {
         .zip(&fd)
         .map(|(&a, &b)| cell(&model, a + b, a, SPEED, EPS))
         .collect::<Result<Vec<_>>>()?;
-    let relax = impact_relaxations();
     let settings = PlaneSettings {
         reconstruction: Reconstruction::Muscl(Limiter::Minmod),
         cfl: 0.8,
@@ -123,7 +117,13 @@ fn simulation(o: &Options) -> Result<Sim> {
         threads: o.threads,
         geometry: Geometry::Axisymmetric,
     };
-    PlaneSimulation::new(model, Hllc, relax, grid, settings, states)
+    Scene {
+        model,
+        grid,
+        settings,
+        states,
+    }
+    .simulation()
 }
 
 /// Whether the solid region (`alpha_s >= 1/2`, 4-neighbours) holding the disc's outer

@@ -30,7 +30,7 @@
 //! - The paper's Taylor bar (axisymmetric, full solid–fluid model, `examples/taylor_bar.rs`
 //!   with the paper's settings, on 2 threads): the relative error of the final length `L1`
 //!   (on the axis, when the rod is at rest) against the finest grid run, the paper's
-//!   700 x 300 ([`TAYLOR_L1_REFERENCE`]; that run takes about 33 minutes on the two cores,
+//!   700 x 300 ([`TAYLOR_L1_REFERENCE`]; that run takes 14 to 18 minutes on the two cores,
 //!   so the study does not repeat it), at 70 x 30 to 280 x 120 cells (70 x 30 with
 //!   `--quick`), MUSCL and first order, and on 1 and 2 threads; with Taylor's yield
 //!   strength from `X` by mass for reference (the input is 490 MPa).

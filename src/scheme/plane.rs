@@ -1566,7 +1566,8 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
             .with_max_len(1)
             .enumerate()
             .map_init(
-                || (self.sweeps.take(), self.scratch.take()),
+                // A relaxation scratch only for a sweep that relaxes its lines.
+                || (self.sweeps.take(), relax_lines.then(|| self.scratch.take())),
                 |(taken, scratch), (t, o)| {
                     let (line, gathered) = taken.get();
                     let first = t * tile;
@@ -1589,7 +1590,7 @@ impl<T: Real, M: Model<T>, R: RiemannSolver<T, M>, X: Relaxation<T, M>>
                             axisymmetric::add_sources(&self.model, o, l, flux, r, dt);
                         }
                         unconverted.extend(line.unconverted().map(|c| k * len + c));
-                        if relax_lines {
+                        if let Some(scratch) = scratch {
                             outcomes.push(self.relax_line(
                                 &num,
                                 (k, o),
